@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 
@@ -97,10 +97,5 @@ def info(msg: str, quiet: bool = False) -> None:
         print(msg, file=sys.stderr)
 
 
-def progress(iterable: Iterable | None = None, *, total: int | None = None, desc: str = "",
-             unit: str = "it", enabled: bool = True):
-    """A tqdm progress bar on stderr (disabled when ``enabled`` is false)."""
-    from tqdm.auto import tqdm
-
-    return tqdm(iterable, total=total, desc=desc, unit=unit, file=sys.stderr,
-                disable=not enabled, dynamic_ncols=True, leave=False)
+# the one progress helper lives outside the CLI (gearvib.progress); re-exported here
+from gearvib.progress import progress  # noqa: E402, F401

@@ -1,0 +1,321 @@
+"""Generate a dataset on dask.distributed: the mill once per operating point, cases in parallel.
+
+The task graph: one *mill task* per operating point (a DEM run, cached on
+disk by content hash under ``DIR/cache/mill``) and one *case task* per case
+(three gearbox runs -> exact components -> one Zarr store), each case task
+depending on its operating point's mill task. The driver (this process)
+alone writes the manifest.
+
+Workers are processes started with ``spawn`` (GNU OpenMP, used by the DEM
+kernels, is not fork-safe); a LocalCluster is made with that method, and an
+external scheduler's ``dask worker`` processes are fresh processes anyway.
+A task uses the threads its worker was given (``--nthreads``) and never more:
+the worker runs one case at a time (a per-process lock) with that many
+threads in the DEM.
+
+Failures: a worker that dies mid-task is replaced and its task rerun by the
+scheduler (``distributed.scheduler.allowed-failures``), other exceptions are
+retried ``retries`` times; a case that fails on physics (DEM blow-up,
+non-finite response) is recorded as ``failed`` with its reason and the others
+go on. A rerun skips complete cases and retries failed ones.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gearvib.chain import StageCache, components_stage, mill_stage
+from gearvib.dataset import store
+from gearvib.dataset.design import Case, Design
+from gearvib.errors import EngineError, ParameterError
+from gearvib.io import atomic_path, code_version, plain
+
+#: retries of a task that raised (worker deaths are handled by the scheduler)
+RETRIES = 2
+#: environment variable for fault-injection tests: a file path; the first case task that
+#: finds the file absent creates it and kills its own worker process (SIGKILL)
+FAULT_ENV = "GEARVIB_FAULT_KILL_WORKER_ONCE"
+
+_CASE_LOCK = threading.Lock()
+
+
+def _worker_threads() -> int:
+    try:
+        from distributed import get_worker
+
+        return max(1, int(get_worker().state.nthreads))
+    except (ImportError, ValueError, AttributeError):
+        return 1
+
+
+def mill_task(op_id: str, mill: Any, root: str) -> dict[str, Any]:
+    """Worker side: the DEM record of one operating point (from the cache or computed)."""
+    with _CASE_LOCK:
+        cache = StageCache(Path(root) / "cache")
+        t0 = time.perf_counter()
+        try:
+            forces, summary = mill_stage(mill, cache=cache, threads=_worker_threads())
+        except (EngineError, ParameterError, FloatingPointError) as exc:
+            return {"op_id": op_id, "forces": None, "error": f"mill: {exc}",
+                    "cached": False, "wall_s": time.perf_counter() - t0}
+        return {"op_id": op_id, "forces": forces, "summary": summary, "error": None,
+                "cached": bool(cache.hits.get("mill")), "wall_s": time.perf_counter() - t0,
+                "mill_key": mill.key}
+
+
+def case_task(case: Case, root: str, mill: dict[str, Any] | None, quick: bool) -> dict[str, Any]:
+    """Worker side: components of one case, written as its Zarr store; returns its row."""
+    fault = os.environ.get(FAULT_ENV)
+    if fault and not os.path.exists(fault):
+        Path(fault).write_text(str(os.getpid()))
+        os.kill(os.getpid(), 9)
+    with _CASE_LOCK:
+        row = base_row(case, quick)
+        row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+        forces = None
+        if mill is not None:
+            row["mill_wall_s"] = float(mill.get("wall_s", 0.0))
+            row["mill_cached"] = bool(mill.get("cached", False))
+            row["mill_key"] = mill.get("mill_key", "")
+            if mill.get("error"):
+                row.update(status="failed", error=mill["error"])
+                return row
+            forces = mill["forces"]
+        t0 = time.perf_counter()
+        try:
+            comp = components_stage(case.gearbox, forces)
+        except (EngineError, ParameterError, FloatingPointError, np.linalg.LinAlgError) as exc:
+            row.update(status="failed", error=f"gearbox: {exc}",
+                       gearbox_wall_s=time.perf_counter() - t0)
+            return row
+        if not all(np.all(np.isfinite(a)) for a in comp.as_dict().values()):
+            row.update(status="failed", error="gearbox: non-finite response")
+            return row
+        t1 = time.perf_counter()
+        info = comp.info
+        row.update(
+            status="complete", error="",
+            gearbox_wall_s=t1 - t0,
+            n_samples=int(comp.signal.shape[1]),
+            mesh_frequency_hz=float(info.get("mesh_frequency_hz", np.nan)),
+            cracked_rotation_hz=float(info.get("cracked_gear_rotation_hz", np.nan)),
+            no_mill_torque_n_m=float(info.get("no_mill_torque_n_m", np.nan)),
+            residual=comp.residual(),
+        )
+        record = {k: v for k, v in row.items() if k != "checksums"}
+        sums = store.write_case(Path(root), case.case_id, comp.as_dict(), record)
+        row["write_wall_s"] = time.perf_counter() - t1
+        row["checksums"] = sums
+        return row
+
+
+def base_row(case: Case, quick: bool) -> dict[str, Any]:
+    """The manifest row of a case before it runs: every parameter, seeds, version."""
+    v = case.values
+    gb = case.gearbox.gearbox
+    return {
+        "case_id": case.case_id, "op_id": case.op_id, "status": "pending", "error": "",
+        "tables": ",".join(case.tables), "fill": float(v["fill"]), "speed": float(v["speed"]),
+        "ball_diameter": float(v["ball_diameter"]), "engine": v["engine"],
+        "crack": float(v["crack"]), "rpm": float(v["rpm"]), "fs": float(v["fs"]),
+        "duration": float(v["duration"]), "noise": float(v["noise"]),
+        "eccentricity": float(v["eccentricity"]), "seed": int(v["seed"]),
+        "noise_seed": int(case.gearbox.noise_seed), "quick": bool(quick),
+        "channels": ",".join(case.gearbox.channels),
+        "teeth": int(gb.input_gear.teeth), "teeth_mate": int(gb.output_gear.teeth),
+        "cracked_gear": gb.defects.cracked_gear,
+        "parameters": _json(plain(v)),
+        "mill_settings": _json(plain({"run": case.mill.run, "engine": case.mill.engine})),
+        "code_version": code_version(),
+        "mill_key": "", "mill_cached": False, "mill_wall_s": 0.0, "gearbox_wall_s": 0.0,
+        "write_wall_s": 0.0, "worker": "", "n_samples": 0,
+        "mesh_frequency_hz": float("nan"), "cracked_rotation_hz": float("nan"),
+        "no_mill_torque_n_m": float("nan"), "residual": float("nan"), "checksums": {},
+    }
+
+
+def _json(obj: Any) -> str:
+    import json
+
+    return json.dumps(obj, sort_keys=True, default=str)
+
+
+def _row_for_manifest(row: dict[str, Any]) -> dict[str, Any]:
+    out = dict(row)
+    if isinstance(out.get("checksums"), dict):
+        out["checksums"] = _json(out["checksums"])
+    return out
+
+
+def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
+             workers: int = 1, progress: bool = True,
+             log: Callable[[str], None] = lambda m: None) -> dict[str, Any]:
+    """Generate ``design`` into the dataset folder ``out`` (resuming what is there).
+
+    Parameters
+    ----------
+    design : Design
+        From :func:`gearvib.dataset.design.load_design`.
+    out : path
+        Dataset folder (created). A folder holding another design is refused.
+    scheduler : str, optional
+        Address of a running dask scheduler (``tcp://host:port``); default: a
+        LocalCluster of ``workers`` spawned processes on this machine.
+    workers : int
+        Worker processes of the LocalCluster (each gets cores // workers threads).
+    progress : bool
+        A progress bar over cases on stderr.
+    log : callable
+        Receives one line per notable event.
+
+    Returns
+    -------
+    dict
+        ``n_cases``, ``n_complete``, ``n_failed``, ``skipped`` (already complete),
+        ``mill_runs`` (DEM runs needed now), ``mill_computed``, ``mill_cache_hits``,
+        ``mill_hit_rate`` (cases served by a shared or cached DEM record / cases
+        with a mill), ``wall_s``, ``failures`` (case_id -> reason).
+    """
+    from gearvib.progress import progress as bar_factory
+
+    if not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 256:
+        raise ParameterError("workers", workers, "must be an integer in [1, 256]")
+    root = Path(out)
+    if root.exists() and not root.is_dir():
+        raise ParameterError("out", str(root), "must be a folder (it is a file)")
+    t0 = time.perf_counter()
+    with store.generation_lock(root):
+        info_path = root / store.INFO
+        if info_path.exists():
+            info = store.read_info(root)
+            if info.get("design_hash") != design.design_hash:
+                raise ParameterError(
+                    "out", str(root),
+                    f"holds dataset '{info.get('name')}' of another design"
+                    + (" (or of the other --quick setting)" if info.get("name") == design.name
+                       else "") + "; choose an empty folder")
+        else:
+            if root.is_dir() and any(p.name != ".lock" for p in root.iterdir()):
+                raise ParameterError("out", str(root),
+                                     "must be an empty or new folder, or a dataset of this design")
+            store.write_info(root, {"name": design.name, "design_hash": design.design_hash,
+                                    "quick": design.quick, "n_cases": len(design.cases),
+                                    "code_version": code_version(),
+                                    "created_unix": time.time()})
+            with atomic_path(root / "design.toml") as tmp:
+                tmp.write_text(design.text)
+        store.clean_temporaries(root)
+        old = store.read_manifest(root)
+        old_rows = {r["case_id"]: r for r in old.to_dict("records")} if len(old) else {}
+        rows: dict[str, dict[str, Any]] = {}
+        todo: list[Case] = []
+        for case in design.cases:
+            prev = old_rows.get(case.case_id)
+            stored = store.read_record(root, case.case_id)
+            if prev is not None and prev.get("status") == "complete" and stored is not None:
+                rows[case.case_id] = prev
+            elif stored is not None and stored.get("status") == "complete":
+                # finished, but killed before the manifest was written: take it over
+                rows[case.case_id] = _row_for_manifest(stored)
+            else:
+                rows[case.case_id] = _row_for_manifest(base_row(case, design.quick))
+                todo.append(case)
+        skipped = len(design.cases) - len(todo)
+        store.write_manifest(root, [rows[c.case_id] for c in design.cases])
+        log(f"dataset {design.name}: {len(design.cases)} cases, {skipped} already complete, "
+            f"{len(todo)} to run")
+        stats = {"mill_runs": 0, "mill_computed": 0, "mill_cache_hits": 0}
+        failures: dict[str, str] = {}
+        if todo:
+            _run_tasks(design, root, todo, rows, scheduler, workers, progress, stats,
+                       failures, bar_factory, log)
+        n_complete = sum(1 for r in rows.values() if r["status"] == "complete")
+        n_failed = sum(1 for r in rows.values() if r["status"] == "failed")
+        with_mill = [c for c in todo if c.mill.engine != "none"]
+        served = len(with_mill) - stats["mill_computed"]
+        return {
+            "root": str(root), "name": design.name, "quick": design.quick,
+            "n_cases": len(design.cases), "n_complete": n_complete, "n_failed": n_failed,
+            "skipped": skipped, **stats,
+            "mill_hit_rate": (served / len(with_mill)) if with_mill else None,
+            "wall_s": time.perf_counter() - t0, "failures": failures,
+        }
+
+
+def _client(scheduler: str | None, workers: int):
+    import dask
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError("scheduler", scheduler,
+                                 f"must be the address of a running dask scheduler ({exc})") \
+                from None
+        return client, None
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    with dask.config.set({"distributed.worker.multiprocessing-method": "spawn",
+                          "distributed.worker.daemon": False}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=threads, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               silence_logs=40)
+    return Client(cluster), cluster
+
+
+def _run_tasks(design: Design, root: Path, todo: list[Case], rows: dict[str, dict[str, Any]],
+               scheduler: str | None, workers: int, progress: bool, stats: dict[str, int],
+               failures: dict[str, str], bar_factory: Any, log: Callable[[str], None]) -> None:
+    from distributed import as_completed
+
+    client, cluster = _client(scheduler, workers)
+    try:
+        if scheduler:
+            client.wait_for_workers(1, timeout=60)
+        mill_futs: dict[str, Any] = {}
+        for case in todo:
+            if case.mill.engine != "none" and case.op_id not in mill_futs:
+                mill_futs[case.op_id] = client.submit(
+                    mill_task, case.op_id, case.mill, str(root), key=f"mill-{case.op_id}",
+                    retries=RETRIES, pure=False)
+        stats["mill_runs"] = len(mill_futs)
+        futs = {}
+        for case in todo:
+            mf = mill_futs.get(case.op_id)
+            futs[client.submit(case_task, case, str(root), mf, design.quick,
+                               key=f"case-{case.case_id}", retries=RETRIES, pure=False)] = case
+        bar = bar_factory(total=len(futs), desc=f"dataset {design.name}", unit="case",
+                          enabled=progress, leave=True)
+        seen_mills: set[str] = set()
+        for fut in as_completed(list(futs)):
+            case = futs[fut]
+            try:
+                row = fut.result()
+            except Exception as exc:  # noqa: BLE001 - a task that failed after its retries
+                row = base_row(case, design.quick)
+                row.update(status="failed", error=f"task: {type(exc).__name__}: {exc}")
+            if case.op_id in mill_futs and case.op_id not in seen_mills:
+                seen_mills.add(case.op_id)
+                if row.get("mill_cached"):
+                    stats["mill_cache_hits"] += 1
+                else:
+                    stats["mill_computed"] += 1
+            if row["status"] == "failed":
+                failures[case.case_id] = row["error"]
+                log(f"case {case.case_id} failed: {row['error']}")
+            rows[case.case_id] = _row_for_manifest(row)
+            store.write_manifest(root, [rows[c.case_id] for c in design.cases])
+            bar.update(1)
+        bar.close()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

@@ -1,0 +1,189 @@
+"""A dataset on disk: one Zarr store per case, a Parquet manifest, a lock.
+
+Layout of a dataset folder ``DIR``::
+
+    DIR/dataset.json          name, design hash, quick flag, channels, code version
+    DIR/design.toml           the design text it was generated from
+    DIR/manifest.parquet      one row per case of the design (status, every parameter,
+                              seeds, version, checksum per array, wall times, worker)
+    DIR/cases/<case_id>.zarr  arrays signal, healthy, crack, mill, noise,
+                              shape (n_channels, n_samples) [m/s²]; attrs: record
+    DIR/cache/mill/<key>.npz  DEM records, by content hash (shared by cases)
+    DIR/.lock                 held (flock) while a generation runs
+
+A case's store is written into a temporary folder and renamed into place,
+so a store either is complete or does not exist; the manifest is rewritten
+atomically after every finished case by the one process driving the
+generation. A store whose manifest row was not written yet (a kill between
+the two) is recognised by its ``record`` attribute and taken over.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import hashlib
+import json
+import os
+import shutil
+import uuid
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gearvib.errors import ParameterError
+from gearvib.io import atomic_path, plain
+
+ARRAYS = ("signal", "healthy", "crack", "mill", "noise")
+MANIFEST = "manifest.parquet"
+INFO = "dataset.json"
+
+
+def checksum(a: np.ndarray) -> str:
+    """SHA-256 of an array's float64 C-order bytes (hex)."""
+    return hashlib.sha256(np.ascontiguousarray(a, dtype=np.float64).tobytes()).hexdigest()
+
+
+def case_path(root: Path, case_id: str) -> Path:
+    return root / "cases" / f"{case_id}.zarr"
+
+
+def write_case(root: Path, case_id: str, arrays: Mapping[str, np.ndarray],
+               record: Mapping[str, Any]) -> dict[str, str]:
+    """Write one case's arrays atomically (temp folder + rename); return the checksums."""
+    import zarr
+
+    final = case_path(root, case_id)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    tmp = final.parent / f".tmp-{case_id}-{uuid.uuid4().hex[:8]}"
+    sums = {k: checksum(arrays[k]) for k in ARRAYS}
+    try:
+        g = zarr.open_group(str(tmp), mode="w")
+        for k in ARRAYS:
+            a = np.ascontiguousarray(arrays[k], dtype=np.float64)
+            g.create_array(k, data=a, chunks=(1, a.shape[1]))
+        g.attrs["record"] = plain({**record, "checksums": sums}, nan_to_none=True)
+        _fsync_tree(tmp)
+        if final.exists():  # a retried task that already finished: keep the first
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            os.rename(tmp, final)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    return sums
+
+
+def _fsync_tree(path: Path) -> None:
+    for dirpath, _, files in os.walk(path):
+        for f in files:
+            fd = os.open(os.path.join(dirpath, f), os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+
+
+def read_case(root: Path, case_id: str) -> dict[str, np.ndarray]:
+    """The arrays of one case, as numpy arrays."""
+    import zarr
+
+    p = case_path(root, case_id)
+    if not p.is_dir():
+        raise ParameterError("case", case_id, f"has no stored arrays in {p.parent}")
+    g = zarr.open_group(str(p), mode="r")
+    return {k: np.asarray(g[k][:]) for k in ARRAYS}
+
+
+def read_record(root: Path, case_id: str) -> dict[str, Any] | None:
+    """The ``record`` attribute of a stored case, or ``None`` if absent or unreadable."""
+    import zarr
+
+    p = case_path(root, case_id)
+    if not p.is_dir():
+        return None
+    try:
+        return dict(zarr.open_group(str(p), mode="r").attrs["record"])
+    except Exception:  # noqa: BLE001 - any damage means "not stored"
+        return None
+
+
+def clean_temporaries(root: Path) -> int:
+    """Remove temporary case folders left by killed workers; return how many."""
+    n = 0
+    d = root / "cases"
+    if d.is_dir():
+        for p in d.glob(".tmp-*"):
+            shutil.rmtree(p, ignore_errors=True)
+            n += 1
+    return n
+
+
+def write_manifest(root: Path, rows: list[dict[str, Any]]) -> None:
+    import pandas as pd
+
+    df = pd.DataFrame(rows)
+    with atomic_path(root / MANIFEST) as tmp:
+        df.to_parquet(tmp, index=False)
+
+
+def read_manifest(root: Path):
+    """The manifest as a pandas DataFrame (empty with no manifest)."""
+    import pandas as pd
+
+    p = root / MANIFEST
+    if not p.is_file():
+        return pd.DataFrame()
+    try:
+        return pd.read_parquet(p)
+    except Exception as exc:  # noqa: BLE001
+        raise ParameterError("dataset", str(root), f"has an unreadable manifest ({exc})") \
+            from None
+
+
+def read_info(root: Path) -> dict[str, Any]:
+    p = root / INFO
+    if not p.is_file():
+        raise ParameterError("dataset", str(root),
+                             "must be a folder made by 'gearvib dataset generate' "
+                             f"(no {INFO})")
+    try:
+        return json.loads(p.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ParameterError("dataset", str(root), f"has an unreadable {INFO} ({exc})") from None
+
+
+def write_info(root: Path, info: Mapping[str, Any]) -> None:
+    with atomic_path(root / INFO) as tmp:
+        tmp.write_text(json.dumps(plain(info, nan_to_none=True), indent=2))
+
+
+@contextlib.contextmanager
+def generation_lock(root: Path) -> Iterator[None]:
+    """Hold ``DIR/.lock`` for a generation; a second generation is refused.
+
+    ``flock`` is released by the kernel when the holder dies (even by
+    SIGKILL), so a killed generation never leaves a stale lock.
+    """
+    root.mkdir(parents=True, exist_ok=True)
+    fd = os.open(root / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            other = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+            raise ParameterError("out", str(root),
+                                 f"is being generated by another process (pid {other}); "
+                                 "wait for it or choose another folder") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
+def size_on_disk(root: Path) -> int:
+    """Bytes of every file under ``root``."""
+    return sum(f.stat().st_size for f in root.rglob("*") if f.is_file())
