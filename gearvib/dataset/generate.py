@@ -266,7 +266,7 @@ def _client(scheduler: str | None, workers: int):
     with dask.config.set({"distributed.worker.multiprocessing-method": "spawn",
                           "distributed.worker.daemon": False}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=threads, processes=True,
-                               host="127.0.0.1", dashboard_address=None,
+                               host="127.0.0.1", dashboard_address=":0",
                                silence_logs=40)
     return Client(cluster), cluster
 

@@ -66,8 +66,13 @@ def mill_series(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """F_BMx, F_BMy [N] and torque [N·m] of a mill record at gearbox times ``t`` [s].
 
-    Gearbox time 0 is the record's first sample. Before it (the settling
-    span) the first sample is held. The record covers the run if its span
+    Gearbox time 0 is the start of the record's first sample interval. Each
+    mill sample is the mean over its interval ``[t_k, t_k + Δ)`` (a box filter,
+    :class:`gearvib.mill.RunSettings`), so it is placed at the interval's
+    midpoint ``t_k + Δ/2`` and interpolated linearly between midpoints
+    (placing it at ``t_k`` would delay the forces by Δ/2, 50 µs at 10 kHz).
+    Before the first midpoint (the settling span included) the first sample
+    is held. The record covers the run if its span
     reaches ``max(t)`` within one record sample interval (its last sample is
     then held). Beyond: ``policy`` ``"error"`` raises, ``"tile"`` repeats the
     record periodically (period = span + one sample interval), ``"zero"``
@@ -89,12 +94,13 @@ def mill_series(
     else:
         policy = "hold"
     tq = np.clip(t, 0.0, None)
+    mid = rt + 0.5 * dt_rec  # each sample stands for the mean over its interval
     if policy == "tile":
         tq = np.mod(tq, period)
-        xs = np.r_[rt, period]
-        cols = [np.r_[a, a[0]] for a in (mill.force_x, mill.force_y, mill.torque)]
+        xs = np.r_[mid[-1] - period, mid, mid[0] + period]
+        cols = [np.r_[a[-1], a, a[0]] for a in (mill.force_x, mill.force_y, mill.torque)]
         return tuple(np.interp(tq, xs, c) for c in cols)  # type: ignore[return-value]
-    out = [np.interp(tq, rt, a) for a in (mill.force_x, mill.force_y, mill.torque)]
+    out = [np.interp(tq, mid, a) for a in (mill.force_x, mill.force_y, mill.torque)]
     if policy == "zero":
         beyond = t > rt[-1] + dt_rec
         for a in out:

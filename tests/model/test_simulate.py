@@ -221,3 +221,20 @@ def test_run_too_large_is_refused_before_work():
     with pytest.raises(ParameterError) as exc:
         simulate(duration=1e4, fs=FS)
     assert exc.value.name == "duration" and "samples" in exc.value.valid
+
+
+def test_mill_samples_are_interval_means_placed_at_midpoints():
+    """A box-filtered ramp: the mean of F = a t over [t_k, t_k + Δ) is a (t_k + Δ/2).
+
+    Interpolating the means between interval midpoints reproduces the ramp
+    exactly at every gearbox time inside the record (no Δ/2 lag).
+    """
+    from gearvib.model.loads import mill_series
+
+    dt, a = 1e-4, 250.0  # record interval [s], ramp slope [N/s]
+    t = np.arange(2000) * dt
+    means = a * (t + dt / 2)  # the exact interval means of F(t) = a t
+    mf = MillForces(t, means, np.zeros(t.size), -np.ones(t.size))
+    tq = np.linspace(dt, 0.19, 777)
+    fx, _, _ = mill_series(mf, tq)
+    np.testing.assert_allclose(fx, a * tq, rtol=0, atol=1e-9 * a)
