@@ -52,7 +52,8 @@ def test_grid_is_a_product_random_is_seeded_and_seeds_replicate():
     """
     d = parse_design(text)
     assert len(d.cases) == 3 * 2 * 2 + 5 * 2
-    noise = [c.values["noise"] for c in d.cases if c.values["rpm"] == 350.0 and c.values["seed"] == 0]
+    noise = [c.values["noise"] for c in d.cases
+             if c.values["rpm"] == 350.0 and c.values["seed"] == 0]
     expected = np.random.default_rng(3).uniform(0.5, 2.0, size=5)  # the same draws, by hand
     np.testing.assert_allclose(noise, expected)
     # replicates differ by the mill seed and by the noise seed
