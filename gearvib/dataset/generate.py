@@ -56,6 +56,13 @@ def _worker_threads() -> int:
         return 1
 
 
+def _peak_rss_mb() -> float:
+    """Peak resident memory of this (worker) process so far [MB]."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
 def mill_task(op_id: str, mill: Any, root: str) -> dict[str, Any]:
     """Worker side: the DEM record of one operating point (from the cache or computed)."""
     with _CASE_LOCK:
@@ -113,6 +120,7 @@ def case_task(case: Case, root: str, mill: dict[str, Any] | None, quick: bool) -
         record = {k: v for k, v in row.items() if k != "checksums"}
         sums = store.write_case(Path(root), case.case_id, comp.as_dict(), record)
         row["write_wall_s"] = time.perf_counter() - t1
+        row["worker_peak_rss_mb"] = _peak_rss_mb()
         row["checksums"] = sums
         return row
 
@@ -138,7 +146,8 @@ def base_row(case: Case, quick: bool) -> dict[str, Any]:
         "mill_key": "", "mill_cached": False, "mill_wall_s": 0.0, "gearbox_wall_s": 0.0,
         "write_wall_s": 0.0, "worker": "", "n_samples": 0,
         "mesh_frequency_hz": float("nan"), "cracked_rotation_hz": float("nan"),
-        "no_mill_torque_n_m": float("nan"), "residual": float("nan"), "checksums": {},
+        "no_mill_torque_n_m": float("nan"), "residual": float("nan"),
+        "worker_peak_rss_mb": float("nan"), "checksums": {},
     }
 
 
