@@ -1,390 +1,413 @@
-"""The end-to-end chain and its report (``gearvib report``, run by ``make run``).
+"""The main job (``gearvib report``, run by ``make run``): the paper's question end to end.
 
-mill (DEM) -> drum forces -> gearbox (Newmark) -> signals at nodes 4 and 5
--> indicators and envelope spectrograms -> ``report.md``.
+A chain of small steps filling a :class:`ReportResult` (pvlib ModelChain
+style), each resumable because the datasets are:
 
-Three gearbox cases share one mill record so that the report answers the
-question gearvib exists for — does the crack still show through the balls'
-impacts?
-
-* ``cracked_no_mill``: the crack alone (paper §4.2), the gearbox loaded by
-  the mill record's mean torque as a constant (so that the cases differ by
-  the impacts only, not by the transmitted load);
-* ``healthy_mill``: no crack, mill forces (the impulsive environment alone);
-* ``cracked_mill``: crack and mill forces (paper §4.3).
-
-Every stage writes its file atomically and records its parameters; a rerun
-with the same parameters reuses finished stages (a run resumes where it
-stopped), a change of parameters recomputes the stages it affects.
+1. ``datasets``: generate the paper's design (``datasets/paper.toml``,
+   ``--quick`` by default) and the wider training design
+   (``datasets/wide.toml``) with :func:`gearvib.dataset.generate`;
+2. ``oracle``: label every case of both from its stored components
+   (:mod:`gearvib.classify.oracle`);
+3. ``tables``: Tables 6–8 and the paper's trends from the oracle labels;
+4. ``learned``: the blind indicator pipeline and the transparent rules,
+   trained on the training design's oracle labels (grouped CV there), then
+   applied blind to the paper design's signals;
+5. ``figures``: the tables beside the paper's, one envelope spectrogram per
+   table corner, the indicator evaluation, the base case's drum forces;
+6. ``write``: ``report.md``, ``report.html`` and ``report.json``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from gearvib.errors import ParameterError, check_choice, check_range
-from gearvib.io import (
-    CHANNEL_RE,
-    MillForces,
-    SignalSet,
-    atomic_path,
-    code_version,
-    load_mill_forces,
-    load_signals,
-    plain,
-)
+from gearvib.errors import ParameterError, check_choice, check_int
+from gearvib.io import CHANNEL_RE, atomic_path, code_version, plain
 
-#: Indicators shown in the report's table (all are in the JSON).
-REPORT_INDICATORS = (
-    "rms", "crest_factor", "kurtosis", "fm4", "na4", "sideband_index",
-    "envelope_snr", "impulse_ratio", "kurtogram_kurtosis",
-)
-CHANNELS = ("node4_y", "node5_y")
-CASES = {
-    "cracked_no_mill": {"crack": True, "mill": False},
-    "healthy_mill": {"crack": False, "mill": True},
-    "cracked_mill": {"crack": True, "mill": True},
-}
+#: colours of the labels in the table figure
+LABEL_COLOURS = {"M_n": "#9ecae1", "P_i": "#fdae6b", "IDC": "#e6550d", "M_n + IDC": "#fd8d3c",
+                 "IDC + P_i": "#a63603", "M_n + P_i": "#c6dbef"}
 
 
 @dataclass(frozen=True)
-class ChainSettings:
-    """What the end-to-end chain runs.
+class ReportSettings:
+    """What the main job runs.
 
     Attributes
     ----------
-    fill : float
-        Ball filling rate F_r [-] (paper base case 0.30).
-    speed : float
-        Mill speed N_r as a fraction of the critical speed C_s [-] (0.6).
-    ball_diameter : float
-        Ball diameter D_b [m] (0.05).
-    engine : str
-        DEM engine, ``"embedded"`` or ``"yade"``.
-    duration : float
-        Recorded time of the mill and of the gearbox [s], at least 0.5 s so
-        that the envelope spectrum resolves the cracked gear's harmonics.
-    rpm : float
-        Gearbox input speed [rpm] (paper §4.2: 500).
-    fs : float
-        Gearbox output sampling frequency [Hz].
-    crack : float
-        Crack severity δ of the cracked cases [-] (paper Figs. 11, 13: 0.30).
-    noise_std : float
-        Standard deviation of the Gaussian measurement noise added to every
-        channel [m/s²] — the paper's mask noise M_n. The model itself is
-        noise-free; without it, ratios such as kurtosis of a residual are
-        ratios of round-off. Default 1 m/s², about 12 % of the healthy
-        node-4 y RMS at 500 rpm.
-    seed : int
-        Seed of the mill fill and of the measurement noise.
-    channels : tuple of str
-        Channels analysed (paper: nodes 4 and 5, y).
+    design : str
+        The paper's design file (default ``datasets/paper.toml``).
+    train_design : str or None
+        The wider design the blind classifier is trained on (``None``: the
+        blind and rule classifiers are cross-validated on the paper design).
+    quick : bool
+        Apply the designs' ``[quick]`` overrides (short runs).
+    engine : str or None
+        DEM engine for every case (``embedded``, ``yade``); ``None``: the designs'.
+    workers : int
+        Local Dask worker processes.
+    channel : str
+        Channel the tables are made on (paper: node 4, y).
     """
 
-    fill: float = 0.30
-    speed: float = 0.6
-    ball_diameter: float = 0.05
-    engine: str = "embedded"
-    duration: float = 2.0
-    rpm: float = 500.0
-    fs: float = 20000.0
-    crack: float = 0.30
-    noise_std: float = 1.0
-    seed: int = 0
-    channels: tuple[str, ...] = field(default=CHANNELS)
+    design: str = "datasets/paper.toml"
+    train_design: str | None = "datasets/wide.toml"
+    quick: bool = True
+    engine: str | None = None
+    workers: int = 2
+    channel: str = "node4_y"
 
     def __post_init__(self) -> None:
-        check_choice("engine", self.engine, ("embedded", "yade"))
-        # the envelope SNR must resolve the cracked gear's 8.3 Hz harmonics: >= 0.5 s
-        check_range("duration", self.duration, 0.5, 600.0, unit="s")
-        check_range("crack", self.crack, 0.0, 1.0, high_inclusive=False)
-        check_range("noise_std", self.noise_std, 0.0, None, unit="m/s^2")
+        if self.engine is not None:
+            check_choice("engine", self.engine, ("embedded", "yade"))
+        check_int("workers", self.workers, 1, 256)
+        if not CHANNEL_RE.match(self.channel):
+            raise ParameterError("channel", self.channel, "must be a name like node4_y")
 
 
 @dataclass
-class ChainReport:
-    """What the chain produced: paths, summaries and indicator values."""
+class ReportResult:
+    """What the steps filled in."""
 
-    out_dir: Path
-    settings: ChainSettings
-    mill_summary: dict[str, Any]
-    gearbox_summary: dict[str, Any]
-    indicators: dict[str, dict[str, dict[str, float]]]  # case -> channel -> name -> value
-    figures: dict[str, Path]
-    reused: list[str]
-    wall_seconds: float
+    out: Path
+    settings: ReportSettings
+    generation: dict[str, dict[str, Any]] = field(default_factory=dict)
+    oracle: Any = None  # DataFrame: paper cases with oracle labels
+    train_oracle: Any = None
+    tables: dict[str, Any] = field(default_factory=dict)  # classifier -> {number: TableResult}
+    trends: dict[str, list[Any]] = field(default_factory=dict)
+    classifiers: dict[str, dict[str, Any]] = field(default_factory=dict)
+    figures: dict[str, str] = field(default_factory=dict)
+    timings: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        return {
-            "out_dir": str(self.out_dir),
-            "settings": dataclasses.asdict(self.settings),
-            "mill": self.mill_summary,
-            "gearbox": self.gearbox_summary,
-            "indicators": self.indicators,
-            "figures": {k: str(v) for k, v in self.figures.items()},
-            "reused_stages": self.reused,
-            "wall_seconds": self.wall_seconds,
-            "code_version": code_version(),
-        }
+        return plain({
+            "settings": asdict(self.settings), "code_version": code_version(),
+            "generation": self.generation,
+            "tables": {k: {n: t.as_dict() for n, t in v.items()} for k, v in self.tables.items()},
+            "trends": {k: [t.as_dict() for t in v] for k, v in self.trends.items()},
+            "classifiers": self.classifiers, "figures": self.figures, "timings": self.timings,
+        }, nan_to_none=True)
 
 
-def _same_parameters(meta: dict[str, Any], parameters: dict[str, Any]) -> bool:
-    return json.loads(json.dumps(meta.get("chain", {}))) == json.loads(json.dumps(parameters))
+def _design(path: str, s: ReportSettings, flag: str) -> Any:
+    from gearvib.dataset import load_design
+
+    if not Path(path).is_file():
+        raise ParameterError(flag, path, "must be an existing design file (run from the "
+                             "repository root, or give the path)")
+    return load_design(path, quick=s.quick, overrides={"engine": s.engine} if s.engine else None)
 
 
-def run_chain(
-    out_dir: str | Path,
-    settings: ChainSettings | None = None,
-    *,
-    scene: Any = None,
-    gearbox: Any = None,
-    mill_settings: Any = None,
-    progress: bool = True,
-    log: Callable[[str], None] = lambda msg: None,
-) -> ChainReport:
-    """Run mill -> gearbox -> indicators into ``out_dir`` and write ``report.md``.
-
-    Parameters
-    ----------
-    out_dir : path
-        Folder for every product (created).
-    settings : ChainSettings
-        Operating point, durations, speeds, seed.
-    scene : gearvib.mill.MillScene, optional
-        Full mill scene (its operating point is replaced by ``settings``').
-    gearbox : gearvib.model.GearboxParams, optional
-        Gearbox parameters (default: the paper's).
-    mill_settings : gearvib.mill.RunSettings, optional
-        Settling, warm-up, time step of the mill run (default ``RunSettings()``);
-        its ``duration`` and ``seed`` are replaced by ``settings``'.
-    progress : bool
-        Progress bars on stderr.
-    log : callable
-        Receives one line of text per stage.
-    """
-    from gearvib.mill import MillScene, RunSettings, run_mill
-    from gearvib.model import GearboxParams, simulate
-    from gearvib.model.simulate import prepare
-
-    s = ChainSettings() if settings is None else settings
-    scene = MillScene() if scene is None else scene
-    scene = dataclasses.replace(
-        scene,
-        operating=dataclasses.replace(
-            scene.operating, fill=s.fill, speed=s.speed, ball_diameter=s.ball_diameter
-        ),
-    )
-    gearbox = GearboxParams() if gearbox is None else gearbox
-    mill_run = dataclasses.replace(RunSettings() if mill_settings is None else mill_settings,
-                                   duration=s.duration, seed=s.seed)
-    # every gearbox input is checked before the (long) mill runs
-    prepare(gearbox, rpm=s.rpm, duration=s.duration, fs=s.fs, crack=s.crack)
-    unknown = [c for c in s.channels if not CHANNEL_RE.match(c)]
-    if unknown:
-        raise ParameterError("channels", unknown, "must be names like node4_y")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    reused: list[str] = []
-    figures: dict[str, Path] = {}
-
-    # ---- 1. mill ---------------------------------------------------------
-    mill_params = {"scene": dataclasses.asdict(scene), "engine": s.engine,
-                   "run": dataclasses.asdict(mill_run)}
-    forces_path = out / "forces.npz"
-    summary_path = out / "mill_summary.json"
-    forces: MillForces | None = None
-    mill_summary: dict[str, Any] = {}
-    if forces_path.exists() and summary_path.exists():
-        cand = load_mill_forces(forces_path)
-        if _same_parameters(cand.meta, mill_params):
-            forces = cand
-            mill_summary = json.loads(summary_path.read_text())
-            reused.append("mill")
-            log(f"mill: reusing {forces_path}")
-    if forces is None:
-        log(f"mill: {scene.n_balls} balls, F_r={s.fill:g}, N_r={s.speed:g} C_s, "
-            f"D_b={s.ball_diameter:g} m, {s.duration:g} s recorded ({s.engine})")
-        bar = _bar(progress, "mill")
-        extra = {"log_path": out / "mill.yade.log"} if s.engine == "yade" else {}
-        result = run_mill(scene, mill_run, engine=s.engine, progress=bar, **extra)
-        _close(bar)
-        mf = result.to_forces()
-        forces = MillForces(mf.time, mf.force_x, mf.force_y, mf.torque,
-                            meta={**mf.meta, "chain": mill_params})
-        mill_summary = result.summary()
-        for name, plot in (("mill_forces", result.plot_forces),
-                           ("mill_load_profile", result.plot_load_profile)):
-            figures[name] = _save_plot(plot, out / f"{name}.png")
-        forces.save(forces_path)
-        with atomic_path(summary_path) as tmp:
-            tmp.write_text(json.dumps(_plain(mill_summary), indent=2))
-
-    # ---- 2. gearbox ------------------------------------------------------
-    gearbox_summary: dict[str, Any] = {}
-    signals: dict[str, SignalSet] = {}
-    # Without the record, the gearbox still transmits the mill's mean torque, so
-    # that the cases differ by the balls' impacts only, not by the load level.
-    mean_torque = abs(float(np.mean(forces.torque)))
-    no_mill_gearbox = dataclasses.replace(
-        gearbox, loads=dataclasses.replace(gearbox.loads, resistive_torque=mean_torque))
-    for case, what in CASES.items():
-        crack = s.crack if what["crack"] else 0.0
-        gb = gearbox if what["mill"] else no_mill_gearbox
-        params = {"gearbox": dataclasses.asdict(gb), "rpm": s.rpm, "fs": s.fs,
-                  "duration": s.duration, "crack": crack, "mill": what["mill"],
-                  "noise_std": s.noise_std, "seed": s.seed,
-                  "mill_meta": mill_params if what["mill"] else None}
-        path = out / f"signals_{case}.npz"
-        if path.exists():
-            cand_s = load_signals(path)
-            if _same_parameters(cand_s.meta, params):
-                signals[case] = cand_s
-                gearbox_summary[case] = cand_s.meta.get("summary", {})
-                reused.append(case)
-                log(f"gearbox {case}: reusing {path}")
-                continue
-        log(f"gearbox {case}: δ={crack:g}, mill forces {'on' if what['mill'] else 'off'}")
-        resp = simulate(gb, rpm=s.rpm, duration=s.duration, fs=s.fs, crack=crack,
-                        mill_forces=forces if what["mill"] else None,
-                        noise_std=s.noise_std, seed=s.seed,
-                        progress=progress)
-        sig = resp.to_signal_set()
-        summ = resp.summary(list(s.channels))
-        sig = SignalSet(sig.time, sig.fs, sig.channels,
-                        meta={**sig.meta, "chain": params, "summary": _plain(summ)})
-        sig.save(path)
-        signals[case] = sig
-        gearbox_summary[case] = summ
-
-    # ---- 3. indicators and pictures -------------------------------------
-    from gearvib.signals import envelope_stft, indicators
-
-    teeth_in = gearbox.input_gear.teeth
-    teeth_out = gearbox.output_gear.teeth
-    cracked = "gear" if gearbox.defects.cracked_gear == "input" else "mate"
-    table: dict[str, dict[str, dict[str, float]]] = {}
-    fm = s.rpm / 60.0 * teeth_in
-    for case, sig in signals.items():
-        table[case] = {}
-        for ch in s.channels:
-            x = sig.channel(ch)
-            table[case][ch] = _plain(indicators(x, sig.fs, s.rpm, teeth_in,
-                                                teeth_mate=teeth_out, cracked=cracked))
-            res = envelope_stft(x, sig.fs, mesh_frequency=fm)
-            path = out / f"envelope_stft_{case}_{ch}.png"
-            res.savefig(path)
-            figures[f"envelope_stft_{case}_{ch}"] = path
-
-    rep = ChainReport(out, s, _plain(mill_summary), _plain(gearbox_summary), table, figures,
-                      reused, time.perf_counter() - t0)
-    with atomic_path(out / "report.json") as tmp:
-        tmp.write_text(json.dumps(_plain(rep.to_dict()), indent=2))
-    with atomic_path(out / "report.md") as tmp:
-        tmp.write_text(render_markdown(rep))
-    return rep
+def run_report(out: str | Path, settings: ReportSettings | None = None, *,
+               progress: bool = True, log: Callable[[str], None] = lambda m: None
+               ) -> ReportResult:
+    """Run the steps of the module docstring into folder ``out``; return the result."""
+    s = ReportSettings() if settings is None else settings
+    designs = {"paper": _design(s.design, s, "--design")}
+    if s.train_design:
+        designs["train"] = _design(s.train_design, s, "--train-design")
+    res = ReportResult(out=Path(out), settings=s)
+    res.out.mkdir(parents=True, exist_ok=True)
+    for step in (_datasets, _oracle, _tables, _learned, _figures, _write):
+        t0 = time.perf_counter()
+        step(res, designs, progress, log)
+        res.timings[step.__name__.strip("_")] = time.perf_counter() - t0
+    return res
 
 
-def render_markdown(rep: ChainReport) -> str:
-    """The human report: operating point, mill figures, indicator table, pictures."""
-    s = rep.settings
-    m = rep.mill_summary
-    lines = [
-        "# gearvib report",
-        "",
-        f"Code version `{code_version()}`; wall time {rep.wall_seconds:.1f} s"
-        + (f" (reused: {', '.join(rep.reused)})" if rep.reused else "") + ".",
-        "",
-        "## Operating point",
-        "",
-        f"* mill: F_r = {s.fill:g}, N_r = {s.speed:g} C_s, D_b = {s.ball_diameter * 1e3:g} mm, "
-        f"engine `{s.engine}`, seed {s.seed}, {s.duration:g} s recorded",
-        f"* gearbox: {s.rpm:g} rpm input, fs = {s.fs:g} Hz, crack δ = {s.crack:g} "
-        f"in the cracked cases, Gaussian measurement noise {s.noise_std:g} m/s² (M_n)",
-        "",
-        "## Mill (DEM)",
-        "",
-        "| quantity | value |",
-        "|---|---|",
-    ]
-    units = {"dt": "s", "force_mean": "N", "force_rms": "N", "force_peak": "N",
-             "force_x_std": "N", "force_y_std": "N", "caf": "N", "power": "W",
-             "drop_height": "m", "shoulder_angle": "deg", "toe_angle": "deg",
-             "wall_seconds": "s", "particle_steps_per_s": "1/s", "omega": "rad/s",
-             "critical_speed": "rad/s", "force_x_mean": "N", "force_y_mean": "N",
-             "torque_mean": "N·m", "com_angle": "deg", "charge_weight": "N",
-             "duration": "s"}
-    for k, v in m.items():
-        if isinstance(v, int | float) and not isinstance(v, bool):
-            lines.append(f"| {k} [{units.get(k, '-')}] | {v:.6g} |")
-    lines += ["", "![drum forces](mill_forces.png)", "",
-              "![load profile](mill_load_profile.png)", "",
-              "## Indicators", "",
-              "Cases: `cracked_no_mill` (crack alone, §4.2, under the mill's mean torque as a "
-              "constant load), `healthy_mill` (balls alone), `cracked_mill` (both, §4.3). "
-              "Kurtosis is the plain 4th standardised moment "
-              "(3 for Gaussian noise).", ""]
-    header = "| case | channel | " + " | ".join(REPORT_INDICATORS) + " |"
-    lines += [header, "|" + "---|" * (2 + len(REPORT_INDICATORS))]
-    for case, chans in rep.indicators.items():
-        for ch, vals in chans.items():
-            cells = []
-            for name in REPORT_INDICATORS:
-                v = vals.get(name)
-                cells.append("n/a" if v is None else f"{v:.4g}")
-            lines.append(f"| {case} | {ch} | " + " | ".join(cells) + " |")
-    lines += ["", "## Envelope spectrograms (STFT of the envelope, paper Figs. 11-13)", ""]
-    for name, path in rep.figures.items():
-        if name.startswith("envelope_stft_"):
-            lines += [f"### {name[len('envelope_stft_'):]}", "", f"![{name}]({path.name})", ""]
-    return "\n".join(lines) + "\n"
+def _dataset_dir(res: ReportResult, design: Any) -> Path:
+    return res.out / "datasets" / (design.name + ("-quick" if design.quick else ""))
 
 
-def _plain(obj: Any) -> Any:
-    return plain(obj, nan_to_none=True)
+def _datasets(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    from gearvib.dataset import generate
+
+    for role, d in designs.items():
+        log(f"{role} design '{d.name}': {len(d.cases)} cases, "
+            f"{len(d.operating_points())} DEM runs" + (" (quick)" if d.quick else ""))
+        rep = generate(d, _dataset_dir(res, d), workers=res.settings.workers,
+                       progress=progress, log=log)
+        res.generation[role] = rep
+        if rep["n_complete"] == 0:
+            raise ParameterError(f"{role} design", d.name,
+                                 "produced no complete case: " + json.dumps(rep["failures"]))
 
 
-def _bar(enabled: bool, desc: str):
-    """A progress callback (fraction done) drawing a tqdm bar on stderr."""
-    if not enabled:
-        return None
-    from gearvib.cli.common import progress
+def _open(res: ReportResult, designs: dict[str, Any], role: str) -> Any:
+    import gearvib.dataset as gds
 
-    bar = progress(total=100, desc=desc, unit="%")
-
-    def update(fraction: float) -> None:
-        n = int(round(100 * min(max(fraction, 0.0), 1.0)))
-        if n > bar.n:
-            bar.update(n - bar.n)
-
-    update.bar = bar  # type: ignore[attr-defined]
-    return update
+    return gds.open(_dataset_dir(res, designs[role]))
 
 
-def _close(cb: Any) -> None:
-    if cb is not None:
-        cb.bar.close()
+def _oracle(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    from gearvib.classify import runner
+
+    log("oracle labels from the stored components")
+    res.oracle = runner.oracle_labels(_open(res, designs, "paper"), channel=res.settings.channel)
+    if "train" in designs:
+        res.train_oracle = runner.oracle_labels(_open(res, designs, "train"),
+                                                channel=res.settings.channel)
 
 
-def _save_plot(plot: Callable[..., Any], path: Path) -> Path:
+def _tables(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    from gearvib.classify.tables import build_tables, check_trends
+
+    res.tables["oracle"] = build_tables(res.oracle)
+    res.trends["oracle"] = check_trends(res.oracle)
+    counts = res.oracle["label"].value_counts()
+    res.classifiers["oracle"] = {"name": "oracle", "label_counts": counts.to_dict(),
+                                 "majority_share": float(counts.iloc[0] / len(res.oracle))}
+
+
+def _learned(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    from gearvib.classify import runner
+
+    paper = _open(res, designs, "paper")
+    for kind in ("blind", "rules"):
+        log(f"{kind} classifier: training on oracle labels, grouped cross-validation")
+        if "train" in designs:
+            learned = runner.transfer_labels(_open(res, designs, "train"), res.train_oracle,
+                                             paper, res.oracle, kind,
+                                             channel=res.settings.channel)
+        else:
+            learned = runner.learned_labels(paper, res.oracle, kind,
+                                            channel=res.settings.channel)
+        cases = res.oracle.assign(label=res.oracle["case_id"].map(learned.labels))
+        from gearvib.classify.tables import build_tables, check_trends
+
+        res.tables[kind] = build_tables(cases)
+        res.trends[kind] = check_trends(cases)
+        agree = float(np.mean(cases["label"].to_numpy() == res.oracle["label"].to_numpy()))
+        res.classifiers[kind] = {**learned.cv.as_dict(), "paper_design_accuracy": agree,
+                                 "trained_on": "train" if "train" in designs else "paper (CV)"}
+
+
+# ---------------------------------------------------------------------------
+# figures
+# ---------------------------------------------------------------------------
+def _savefig(fig: Any, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    from gearvib.io import png_metadata
+
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png", metadata=png_metadata())
+    plt.close(fig)
+
+
+def _figures(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
+    log("figures")
+    paper = _open(res, designs, "paper")
+    res.figures["tables"] = _plot_tables(res)
+    for number, table in res.tables["oracle"].items():
+        res.figures[f"corners_{number}"] = _plot_corners(res, paper, number, table)
+    res.figures["evaluation"] = _plot_evaluation(res, paper)
+    res.figures["mill_forces"] = _plot_mill(res, paper)
+
+
+def _plot_tables(res: ReportResult) -> str:
     import matplotlib.pyplot as plt
 
-    ax = plot()
-    fig = ax.figure if hasattr(ax, "figure") else plt.gcf()
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    return path
+    kinds = [k for k in ("oracle", "blind") if k in res.tables]
+    fig, axes = plt.subplots(3, len(kinds) + 1, figsize=(5.2 * (len(kinds) + 1), 9))
+    for i, number in enumerate(("6", "7", "8")):
+        paper = res.tables["oracle"][number].paper
+        grids = [(f"Table {number}, paper", [list(r) for r in paper.cells])]
+        grids += [(f"Table {number}, ours ({k})", res.tables[k][number].ours) for k in kinds]
+        for j, (title, cells) in enumerate(grids):
+            ax = axes[i, j]
+            for r, row in enumerate(cells):
+                for c, lab in enumerate(row):
+                    colour = LABEL_COLOURS.get(lab, "#eeeeee") if lab else "#ffffff"
+                    ax.add_patch(plt.Rectangle((c, 3 - r), 1, 1, color=colour, ec="k", lw=0.5))
+                    agree = j > 0 and lab == paper.cells[r][c]
+                    ax.text(c + 0.5, 3.5 - r, (lab or "empty") + (" ✓" if agree else ""),
+                            ha="center", va="center", fontsize=7)
+            ax.set_xlim(0, 4)
+            ax.set_ylim(0, 4)
+            ax.set_xticks(np.arange(4) + 0.5, paper.level_names, fontsize=7)
+            ax.set_yticks(np.arange(4) + 0.5, ["45 %", "30 %", "15 %", "0 %"], fontsize=7)
+            ax.set_title(title, fontsize=9)
+    path = res.out / "tables.png"
+    _savefig(fig, path)
+    return path.name
+
+
+def _case_at(oracle: Any, number: str, crack: float, level: float) -> Any:
+    from gearvib.classify.tables import PAPER_TABLES, table_cases
+
+    sub = table_cases(oracle, number)
+    param = PAPER_TABLES[number].parameter
+    sel = sub[np.isclose(sub["crack"], crack) & np.isclose(sub[param], level)]
+    return None if sel.empty else sel.sort_values("seed").iloc[0]
+
+
+def _plot_corners(res: ReportResult, paper_ds: Any, number: str, table: Any) -> str:
+    import matplotlib.pyplot as plt
+
+    from gearvib.signals import envelope_stft
+
+    ch = paper_ds.channels.index(res.settings.channel)
+    p = table.paper
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7))
+    for ax, (crack, j) in zip(axes.flat, ((0.0, 0), (0.0, 3), (0.45, 0), (0.45, 3)),
+                              strict=True):
+        row = _case_at(res.oracle, number, crack, p.levels[j])
+        if row is None:
+            ax.set_title(f"δ = {crack:.0%}, {p.level_names[j]}: no case")
+            continue
+        x = paper_ds.components(row["case_id"])["signal"][ch]
+        envelope_stft(x, float(row["fs"]), mesh_frequency=float(row["mesh_frequency_hz"])
+                      ).plot(ax=ax)
+        ax.set_title(f"δ = {crack:.0%}, {p.level_names[j]}: oracle {row['label']} "
+                     f"(paper {p.cells[round(crack / 0.15)][j]})", fontsize=9)
+    fig.suptitle(f"Table {number} corners: envelope STFT of {res.settings.channel}")
+    path = res.out / f"envelope_stft_table{number}.png"
+    _savefig(fig, path)
+    return path.name
+
+
+def _plot_evaluation(res: ReportResult, paper_ds: Any) -> str:
+    """ROC AUC of each indicator, crack level vs healthy, without and with the mill."""
+    import pandas as pd
+
+    from gearvib.signals import evaluate_indicators, indicator_table
+
+    ch = paper_ds.channels.index(res.settings.channel)
+    rows, sigs = [], []
+    for r in res.oracle.to_dict("records"):
+        c = paper_ds.components(r["case_id"])
+        for env, x in (("no mill", c["healthy"][ch] + c["crack"][ch] + c["noise"][ch]),
+                       ("mill", c["signal"][ch])):
+            rows.append({"severity": r["crack"], "environment": env, "seed": r["seed"],
+                         "rpm": float(r["rpm"])})
+            sigs.append(x)
+    first = res.oracle.iloc[0]
+    table = indicator_table(pd.DataFrame(rows), sigs, fs=float(first["fs"]),
+                            teeth=int(first["teeth"]), teeth_mate=int(first["teeth_mate"]))
+    ev = evaluate_indicators(table, severity="severity", environment="environment")
+    path = res.out / "indicator_evaluation.png"
+    ev.savefig(path)
+    res.classifiers.setdefault("indicator_ranking", ev.ranking.head(8).to_dict("records"))
+    return path.name
+
+
+def _plot_mill(res: ReportResult, paper_ds: Any) -> str:
+    import matplotlib.pyplot as plt
+
+    from gearvib.chain import StageCache
+
+    m = paper_ds.complete()
+    base = m[np.isclose(m["fill"], 0.3) & np.isclose(m["speed"], 0.6)
+             & np.isclose(m["ball_diameter"], 0.05)]
+    row = (base if len(base) else m).iloc[0]
+    rec = StageCache(paper_ds.root / "cache").load("mill", str(row["mill_key"]))
+    fig, ax = plt.subplots(figsize=(9, 3))
+    if rec is not None:
+        ax.plot(rec["time"], rec["force_x"], lw=0.5, label="F_x")
+        ax.plot(rec["time"], rec["force_y"], lw=0.5, label="F_y")
+        ax.legend(loc="upper right")
+    ax.set(xlabel="time [s]", ylabel="force of the balls on the drum [N]",
+           title=f"drum forces, F_r = {row['fill']:g}, N_r = {row['speed']:g} C_s, "
+                 f"D_b = {1000 * row['ball_diameter']:g} mm")
+    path = res.out / "mill_forces.png"
+    _savefig(fig, path)
+    return path.name
+
+
+# ---------------------------------------------------------------------------
+# the documents
+# ---------------------------------------------------------------------------
+def _doc(res: ReportResult) -> Any:
+    from gearvib.report_doc import Doc
+
+    s = res.settings
+    doc = Doc()
+    doc.h(1, "gearvib report: does the crack still show through the balls' impacts?")
+    gen = res.generation["paper"]
+    doc.p(f"Code version `{code_version()}`. Paper design `{s.design}`"
+          + (" with `--quick` (short runs, a fast look)" if s.quick else "")
+          + f": {gen['n_complete']}/{gen['n_cases']} cases, channel `{s.channel}`. "
+          f"Wall time {sum(res.timings.values()):.0f} s.")
+    doc.p("Labels: `M_n` Gaussian mask noise (Gaussian part of the mill's contribution plus "
+          "the measurement noise), `P_i` the mill's non-cyclic impulsive noise, `IDC` the "
+          "crack's cyclic impulses (docs/classify.md). The oracle labels each case from its "
+          "stored exact components (docs/dataset.md); the blind classifier sees only the "
+          "signal.")
+    doc.h(2, "Tables 6–8, beside the paper's")
+    for number, t in res.tables["oracle"].items():
+        blind = res.tables.get("blind", {}).get(number)
+        doc.h(3, f"Table {number} — {t.paper.title}: {t.agreement}/{t.n_cells} cells agree "
+                 "(oracle)" + (f", {blind.agreement}/{blind.n_cells} (blind)" if blind else ""))
+        rows = []
+        for i, row in enumerate(t.cells):
+            cells = []
+            for j, c in enumerate(row):
+                p = t.paper.cells[i][j]
+                mark = "✓" if c.label == p else "✗"
+                ours = "empty" if c.label is None else c.label
+                if c.n > 1:
+                    ours += f" ({c.share:.0%} of {c.n})"
+                cells.append(f"{ours} {mark} paper: {p}")
+            rows.append([f"{round(100 * (0.15 * i))} %", *cells])
+        doc.table(["crack δ", *t.paper.level_names], rows)
+        if t.empty:
+            doc.p("Empty cells (no complete case): " + ", ".join(t.empty_names()))
+    doc.figure(res.figures["tables"], "Tables 6–8: the paper's cells and ours (✓ agrees)")
+    doc.h(2, "The paper's trends, on our data (oracle labels)")
+    doc.bullets([t.format() for t in res.trends["oracle"]])
+    doc.h(2, "Classifiers")
+    oc = res.classifiers["oracle"]
+    doc.p(f"Oracle label counts: {oc['label_counts']} (majority share "
+          f"{oc['majority_share']:.2f}).")
+    rows = []
+    for kind in ("blind", "rules"):
+        c = res.classifiers.get(kind)
+        if c:
+            rows.append([kind, c["trained_on"], c["grouped_cv_accuracy"],
+                         c["majority_baseline_accuracy"], c["paper_design_accuracy"],
+                         c["n_groups"]])
+    doc.table(["classifier", "trained on", "grouped-CV accuracy", "majority baseline",
+               "accuracy on the paper design vs oracle", "CV groups (mill runs)"], rows)
+    doc.h(2, "Figures")
+    for number in ("6", "7", "8"):
+        doc.figure(res.figures[f"corners_{number}"],
+                   f"Table {number}: envelope STFT at the four corners (δ 0/45 %, first/last "
+                   "level)")
+    doc.figure(res.figures["evaluation"],
+               "Indicator evaluation: ROC AUC of each indicator, crack level vs healthy, "
+               "without and with the mill forces (the paper design's operating points pooled)")
+    doc.figure(res.figures["mill_forces"], "Drum forces of the base operating point (DEM)")
+    doc.h(2, "Where our physics disagrees with the paper")
+    doc.p("Cells that differ are findings, not bugs: the thresholds of the oracle are "
+          "statistical (docs/classify.md) and were never tuned to the paper's tables; the "
+          "component magnitudes behind every cell are in the datasets (`gearvib dataset "
+          "info`, docs/model.md's evidence table).")
+    return doc
+
+
+def _write(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    doc = _doc(res)
+    with atomic_path(res.out / "report.md") as tmp:
+        tmp.write_text(doc.markdown())
+    with atomic_path(res.out / "report.html") as tmp:
+        tmp.write_text(doc.html("gearvib report"))
+    with atomic_path(res.out / "report.json") as tmp:
+        tmp.write_text(json.dumps(res.to_dict(), indent=2, default=str))
+
+
+def format_tables(res: ReportResult, kind: str = "oracle") -> str:
+    """Tables 6, 7, 8 as text (what ``make run`` prints)."""
+    return "\n\n".join(t.format() for t in res.tables[kind].values())

@@ -1,4 +1,4 @@
-"""``gearvib report``: the longest end-to-end chain, into one folder with report.md."""
+"""``gearvib report``: the main job — the paper design, its labels, Tables 6-8, a report."""
 
 from __future__ import annotations
 
@@ -7,55 +7,72 @@ import argparse
 from gearvib.cli import common
 
 COMMAND = "report"
-HELP = "run mill -> gearbox -> indicators end to end and write a report (make run)"
+HELP = "the main job (make run): paper design -> labels -> Tables 6-8 -> report/"
 DESCRIPTION = """\
-Run the whole chain for one operating point and write OUT/report.md:
+The paper's question end to end, into OUT/ (report.md, report.html, report.json
+and the figures):
 
-  1. the DEM mill (--fill, --speed, --ball-diameter, --engine) -> OUT/forces.npz
-  2. the gearbox three times on that record: crack alone, balls alone, both
-     -> OUT/signals_<case>.npz (channels node{N}_{x|y|theta}, m/s^2)
-  3. indicators at nodes 4 and 5 (y) and envelope spectrograms (PNG)
+  1. generate the paper's design (48 signals: Table 1 x crack 0/15/30/45 %) and a
+     wider training design, on a local Dask cluster (resumes after a kill)
+  2. label every case from its exact components: M_n, P_i, IDC (the oracle)
+  3. print Tables 6, 7 and 8 beside the paper's, check the paper's trends
+  4. train the blind indicator classifier and the transparent rules on the
+     training design's oracle labels (grouped CV), apply them to the paper design
+  5. figures: the tables, envelope spectrograms at each table's corners, the
+     indicator evaluation, the drum forces
 
-Finished stages are reused when a rerun asks for the same parameters, so an
-interrupted run resumes. Example:
-
-  gearvib report --out report --fill 0.30 --speed 0.6 --crack 0.3 --duration 2
+  gearvib report                      # quick size (about 5-10 minutes on 2 cores)
+  gearvib report --full --workers 2   # the design's full record lengths
 """
 
 
 def register(p: argparse.ArgumentParser) -> None:
-    common.add_mill_operating_point(p)
-    common.add_engine(p)
-    common.add_duration(p, 2.0, "recorded time of the mill and of the gearbox")
-    common.add_rpm(p, 500.0)
-    common.add_fs(p, 20000.0, "gearbox output sampling frequency")
-    common.add_crack(p, 0.30)
-    p.add_argument("--noise-std", type=float, default=1.0, metavar="A",
-                   help="Gaussian measurement noise (mask noise M_n) on every channel [m/s^2] "
-                        "(default: 1)")
-    common.add_seed(p)
-    common.add_config(p)
+    p.add_argument("--design", default="datasets/paper.toml", metavar="FILE",
+                   help="the paper's design (default: datasets/paper.toml)")
+    p.add_argument("--train-design", default="datasets/wide.toml", metavar="FILE",
+                   help="design the blind classifier is trained on (default: datasets/wide.toml)")
+    p.add_argument("--no-train", action="store_true",
+                   help="no training design: cross-validate the classifiers on the paper design")
+    p.add_argument("--full", action="store_true",
+                   help="the designs' full record lengths instead of their [quick] settings")
+    p.add_argument("--engine", choices=("embedded", "yade"), default=None,
+                   help="DEM engine for every case (default: the designs', embedded)")
+    p.add_argument("--workers", type=int, default=2, metavar="N",
+                   help="local Dask worker processes (default: 2)")
+    p.add_argument("--channel", default="node4_y",
+                   help="channel of the tables (default: node4_y, the paper's node 4, y)")
     p.add_argument("--out", metavar="DIR", default="report",
-                   help="folder for every product and report.md (default: report)")
+                   help="folder for the datasets, figures and report (default: report)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
     common.add_json(p)
 
 
 def run(args: argparse.Namespace) -> int:
-    from gearvib.config import load_config, section_from_config
-    from gearvib.report import ChainSettings, run_chain
+    from pathlib import Path
 
-    cfg = load_config(args.config)
-    settings = ChainSettings(fill=args.fill, speed=args.speed, ball_diameter=args.ball_diameter,
-                             engine=args.engine, duration=args.duration, rpm=args.rpm,
-                             fs=args.fs, crack=args.crack, noise_std=args.noise_std,
-                             seed=args.seed)
-    scene = section_from_config("mill", cfg)
-    gearbox = section_from_config("gearbox", cfg)
-    rep = run_chain(args.out, settings, scene=scene, gearbox=gearbox,
-                    progress=not args.json,
-                    log=lambda m: common.info(m, quiet=args.json))
+    from gearvib.errors import ParameterError
+    from gearvib.report import ReportSettings, format_tables, run_report
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ParameterError("--out", str(out), "must be a folder (it is a file)")
+    if args.workers < 1 or args.workers > 256:
+        raise ParameterError("--workers", args.workers, "must be an integer in [1, 256]")
+    settings = ReportSettings(design=args.design,
+                              train_design=None if args.no_train else args.train_design,
+                              quick=not args.full, engine=args.engine, workers=args.workers,
+                              channel=args.channel)
+    res = run_report(out, settings, progress=not (args.no_progress or args.json),
+                     log=lambda m: common.info(m, quiet=args.json))
     if args.json:
-        common.emit_json(rep.to_dict())
+        common.emit_json(res.to_dict())
     else:
-        common.info(f"report: {rep.out_dir / 'report.md'} ({rep.wall_seconds:.1f} s)")
+        print(format_tables(res))
+        for kind in ("blind", "rules"):
+            c = res.classifiers.get(kind)
+            if c:
+                print(f"{kind} classifier: grouped-CV accuracy {c['grouped_cv_accuracy']:.2f} "
+                      f"(majority baseline {c['majority_baseline_accuracy']:.2f}), "
+                      f"{c['paper_design_accuracy']:.2f} on the paper design vs the oracle")
+        common.info(f"report: {out / 'report.md'} and {out / 'report.html'}")
     return 0

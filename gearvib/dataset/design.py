@@ -41,6 +41,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import itertools
+import json
 import re
 import tomllib
 from collections.abc import Mapping
@@ -52,6 +53,7 @@ import numpy as np
 
 from gearvib.chain import DEFAULT_CHANNELS, GearboxCase, MillCase, content_hash
 from gearvib.errors import ParameterError
+from gearvib.io import plain
 
 #: case keys that are not parameter sections, with their defaults
 CASE_DEFAULTS: dict[str, Any] = {
@@ -291,8 +293,13 @@ def _check_gearbox(where: _Where, case: Case) -> None:
         raise where.error(exc.name, exc.value, exc.valid) from None
 
 
-def parse_design(text: str, *, path: Path | None = None, quick: bool = False) -> Design:
+def parse_design(text: str, *, path: Path | None = None, quick: bool = False,
+                 overrides: Mapping[str, Any] | None = None) -> Design:
     """Parse and validate a design's TOML text (see the module docstring).
+
+    ``overrides`` (case keys, e.g. ``{"engine": "yade"}`` from a command's
+    ``--engine``) replace the design's ``[base]`` values for every case; they
+    are part of the design's hash.
 
     Examples
     --------
@@ -337,6 +344,9 @@ def parse_design(text: str, *, path: Path | None = None, quick: bool = False) ->
                 continue
             _check_key(where, k)
         _merge(base, over)
+    for k, v in (overrides or {}).items():
+        _check_key(where, k)
+        _set_dotted(base, k, v)
     cross = data.get("cross", {})
     if not isinstance(cross, Mapping):
         raise where.error("cross", cross, "must be a table of key = [levels]")
@@ -383,11 +393,14 @@ def parse_design(text: str, *, path: Path | None = None, quick: bool = False) ->
         if key not in checked:
             _check_gearbox(where, cases[cid])
             checked.add(key)
+    if overrides:  # the overrides are part of what the dataset is
+        text = text + "\n# overrides: " + json.dumps(plain(overrides), sort_keys=True) + "\n"
     return Design(name=name, path=path, text=text, quick=quick,
                   cases=[cases[c] for c in order])
 
 
-def load_design(path: str | Path, *, quick: bool = False) -> Design:
+def load_design(path: str | Path, *, quick: bool = False,
+                overrides: Mapping[str, Any] | None = None) -> Design:
     """Read and validate the design file ``path`` (``--design``)."""
     p = Path(path)
     if not p.is_file():
@@ -397,4 +410,4 @@ def load_design(path: str | Path, *, quick: bool = False) -> Design:
     except (OSError, UnicodeDecodeError) as exc:
         raise ParameterError("design", str(p), f"must be a readable UTF-8 TOML file ({exc})") \
             from None
-    return parse_design(text, path=p, quick=quick)
+    return parse_design(text, path=p, quick=quick, overrides=overrides)
