@@ -128,7 +128,7 @@ def _balanced_accuracy(target: np.ndarray, pred: np.ndarray) -> float:
 
 
 def _best_threshold(v: np.ndarray, target: np.ndarray) -> tuple[float, float]:
-    """Threshold on ``v`` (present when ``v > t``) with the best balanced accuracy; NaN -> absent."""
+    """Threshold on ``v`` (present when ``v > t``) of best balanced accuracy; NaN: absent."""
     ok = np.isfinite(v)
     cand = np.unique(v[ok])
     if cand.size == 0:

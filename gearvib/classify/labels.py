@@ -29,7 +29,7 @@ ALL_LABELS: tuple[str, ...] = (
 
 
 def make_label(components: Iterable[str]) -> str:
-    """The canonical label of a set of component names (e.g. ``{"P_i", "IDC"}`` -> ``"IDC + P_i"``)."""
+    """The canonical label of a set of components (``{"P_i", "IDC"}`` -> ``"IDC + P_i"``)."""
     s = set(components)
     bad = s - set(COMPONENTS)
     if bad or not s:

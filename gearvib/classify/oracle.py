@@ -155,7 +155,8 @@ class OracleThresholds:
 
     def hysteresis_level(self) -> float:
         """k_lo [-, robust σ]: ``sqrt(2 ln(1/q))`` (times its scale)."""
-        return self.factor("hysteresis") * math.sqrt(2.0 * math.log(1.0 / self.hysteresis_exceedance))
+        q = self.hysteresis_exceedance
+        return self.factor("hysteresis") * math.sqrt(2.0 * math.log(1.0 / q))
 
     def dominance(self) -> float:
         """ρ [-] (times its scale)."""
