@@ -62,23 +62,38 @@ def to_dict(obj: Any) -> Any:
 def load_config(path: str | Path | None) -> dict[str, Any]:
     """Read a TOML config file (any subset of :func:`default_config`).
 
-    Unknown sections and keys are rejected here, before any work starts.
-    ``None`` gives ``{}``.
+    Unknown sections and keys, and values outside their range, are rejected
+    here, before any work starts, naming the config key *and the file*
+    (``invalid mill.operating.fill in --config fill.toml = -0.3: ...``), so
+    that a bad value in the file is never blamed on a flag. A missing,
+    unreadable, binary or non-TOML file names ``--config``. ``None`` gives
+    ``{}``.
     """
     if path is None:
         return {}
     p = Path(path)
     if not p.is_file():
-        raise ParameterError("config", str(p), "must be an existing TOML file")
+        what = "is a folder" if p.is_dir() else "does not exist"
+        raise ParameterError("--config", str(p), f"must be an existing TOML file ({what})")
     try:
-        data = tomllib.loads(p.read_text())
+        text = p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise ParameterError("--config", str(p), "must be a UTF-8 TOML text file (it holds "
+                             "binary data); see 'gearvib config show'") from None
+    except OSError as exc:
+        raise ParameterError("--config", str(p), f"must be readable ({exc.strerror})") from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError("config", str(p), f"must be valid TOML ({exc})") from None
+        raise ParameterError("--config", str(p), f"must be valid TOML ({exc})") from None
     for section, values in data.items():
-        cls = section_class(section)
-        if not isinstance(values, Mapping):
-            raise ParameterError(f"config [{section}]", values, "must be a table")
-        apply_overrides(cls(), values, prefix=section)  # validates keys and types
+        try:
+            cls = section_class(section)
+            if not isinstance(values, Mapping):
+                raise ParameterError(f"[{section}]", values, "must be a table")
+            apply_overrides(cls(), values, prefix=section)  # validates keys, types, ranges
+        except ParameterError as exc:
+            raise ParameterError(f"{exc.name} in --config {p}", exc.value, exc.valid) from None
     return data
 
 
@@ -115,7 +130,9 @@ def apply_overrides(default: Any, overrides: Mapping[str, Any], prefix: str = ""
             changes[key] = _coerce(dotted, value, hints.get(key, type(current)), current)
     try:
         return dataclasses.replace(default, **changes)
-    except ParameterError:
+    except ParameterError as exc:
+        if prefix and "." not in exc.name and exc.name != "config key":
+            raise ParameterError(f"{prefix}.{exc.name}", exc.value, exc.valid) from None
         raise
     except (TypeError, ValueError) as exc:
         raise ParameterError(prefix or "config", overrides, str(exc)) from None

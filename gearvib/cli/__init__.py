@@ -9,7 +9,14 @@ Each sub-command lives in its own module of this package and exposes
 
 Commands are discovered from the package, so adding one never edits this
 file. :class:`gearvib.errors.ParameterError` anywhere becomes a one-line
-message on stderr and exit status 2 (as argparse does for bad flags).
+message on stderr and exit status 2 (as argparse does for bad flags). A
+command module may define ``FLAGS``: the names its layers give parameters
+(``noise_std``) -> the flag the user typed (``--noise``), so that every
+message speaks in flags. A value that came from ``--config`` is named by its
+config key and file instead (:func:`gearvib.config.load_config`).
+
+A negative number after a flag that takes one value (``--eccentricity
+-1e-6``) is read as that value, not as a flag.
 """
 
 from __future__ import annotations
@@ -72,14 +79,65 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _value_options(parser: argparse.ArgumentParser) -> set[str]:
+    """Every option string (all commands) that takes exactly one value."""
+    opts: set[str] = set()
+    for action in parser._actions:  # noqa: SLF001 - argparse has no public walk
+        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
+            for sub in action.choices.values():
+                opts |= _value_options(sub)
+        elif action.option_strings and action.nargs is None and action.const is None:
+            opts.update(action.option_strings)
+    return opts
+
+
+def _join_negative_numbers(argv: list[str], options: set[str]) -> list[str]:
+    """``--flag -1e-6`` -> ``--flag=-1e-6`` where ``--flag`` takes one value."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        tok = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else None
+        if tok in options and nxt is not None and nxt.startswith("-") and _is_float(nxt):
+            out.append(f"{tok}={nxt}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
+def _is_float(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
+    """``exc`` named by the flag the user typed (``FLAGS`` of the command), else as it is."""
+    flag = flags.get(exc.name)
+    if flag is None:
+        return exc
+    new = ParameterError(flag, exc.value, exc.valid)
+    new.__cause__ = exc.__cause__
+    return new
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(_join_negative_numbers(argv, _value_options(parser)))
+    flags = getattr(sys.modules.get(args._run.__module__), "FLAGS", {})
     try:
         return int(args._run(args) or 0)
     except ParameterError as exc:
-        print(f"gearvib {args.command}: error: {exc}", file=sys.stderr)
+        print(f"gearvib {args.command}: error: {in_user_terms(exc, flags)}", file=sys.stderr)
         return 2
+    except OSError as exc:  # the file system refused a read or write after the checks
+        print(f"gearvib {args.command}: error: {exc}", file=sys.stderr)
+        return 1
     except EngineError as exc:
         print(f"gearvib {args.command}: engine error: {exc}", file=sys.stderr)
         return 1

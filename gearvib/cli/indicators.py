@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 from typing import Any
 
 from gearvib.cli import common
@@ -45,6 +44,11 @@ def _get(d: Any, *path: str) -> Any:
     return d
 
 
+#: names the layers below give parameters -> the flags of this command
+FLAGS = {"rpm": "--rpm", "teeth": "--teeth", "teeth_mate": "--teeth-mate",
+         "cracked": "--cracked", "band": "--band", "fs": "--fs"}
+
+
 def gear_setup(args: argparse.Namespace, meta: dict[str, Any]) -> dict[str, Any]:
     """rpm, teeth, teeth_mate, cracked: the flags, else --config, else the file's meta.
 
@@ -52,68 +56,116 @@ def gear_setup(args: argparse.Namespace, meta: dict[str, Any]) -> dict[str, Any]
     gives ``run.rpm`` and ``gearbox.{input_gear,output_gear}.teeth`` /
     ``gearbox.defects.cracked_gear``; without them the model's defaults
     (the paper's 66/59 teeth, crack on the input gear).
+
+    ``--teeth-mate`` defaults to the mating gear of the same source whenever
+    ``--teeth`` is not given or equals that source's gear (``--teeth 66`` on
+    the paper's gearbox keeps 59 for the mate, so the README's command gives
+    the same numbers as no flag); with another ``--teeth`` the mate is unknown
+    and left out unless ``--teeth-mate`` says it. ``--rpm`` is required when
+    the file records no speed (a measurement).
     """
     from gearvib.config import load_config, section_from_config
+    from gearvib.errors import check_int, check_range
 
     cfg = load_config(getattr(args, "config", None))
     params = _get(meta, "parameters") or {}
     gb_meta = _get(params, "gearbox") or {}
-    try:
-        gb = section_from_config("gearbox", cfg)
-        cfg_teeth = int(gb.input_gear.teeth)
-        cfg_mate = int(gb.output_gear.teeth)
-        cfg_cracked = gb.defects.cracked_gear
-    except ParameterError:
-        raise
-    except Exception:  # noqa: BLE001 - model layer unavailable: the paper's gearbox
-        if cfg:
-            raise
-        cfg_teeth, cfg_mate, cfg_cracked = 66, 59, "input"
+    gb = section_from_config("gearbox", cfg)
+    cfg_teeth = int(gb.input_gear.teeth)
+    cfg_mate = int(gb.output_gear.teeth)
+    cfg_cracked = gb.defects.cracked_gear
     if not cfg:  # no --config: the file's own parameters come before the defaults
         cfg_teeth = _get(gb_meta, "input_gear", "teeth") or cfg_teeth
         cfg_mate = _get(gb_meta, "output_gear", "teeth") or cfg_mate
         cfg_cracked = _get(gb_meta, "defects", "cracked_gear") or cfg_cracked
     teeth, mate, cracked = args.teeth, args.teeth_mate, args.cracked
+    if teeth is not None:
+        teeth = check_int("--teeth", teeth, 1, 10**6)
+    if mate is not None:
+        mate = check_int("--teeth-mate", mate, 1, 10**6)
+    if mate is None and (teeth is None or teeth == cfg_teeth):
+        mate = cfg_mate
     if teeth is None:
-        teeth, mate = cfg_teeth, (cfg_mate if mate is None else mate)
+        teeth = cfg_teeth
     if cracked is None:
         cracked = "mate" if cfg_cracked == "output" else "gear"
     rpm = args.rpm
     if rpm is None:
         rpm = _get(params, "run", "rpm") or _get(params, "rpm")
-    if rpm is None:
-        raise ParameterError("rpm", None, "give --rpm (the signal file records none)")
+        if rpm is None:
+            raise ParameterError("--rpm", None, "is required: the signal file records no "
+                                 "shaft speed (give --rpm, the speed of the --teeth gear's "
+                                 "shaft [rpm])")
+        rpm = check_range("rpm (from the file's meta)", rpm, 0.0, 1e6, low_inclusive=False,
+                          unit="rpm")
+    else:
+        rpm = check_range("--rpm", rpm, 0.0, 1e6, low_inclusive=False, unit="rpm")
     return {"rpm": float(rpm), "teeth": int(teeth),
             "teeth_mate": None if mate is None else int(mate), "cracked": cracked}
 
+
+def pick_channel(sig: Any, name: str | None) -> str:
+    """``--channel``, else node4_y where there is one, else a file's only channel."""
+    if name is not None:
+        return name
+    if "node4_y" in sig.channels or not sig.channels:
+        return "node4_y"
+    if len(sig.channels) == 1:
+        return next(iter(sig.channels))
+    raise ParameterError("--channel", None, f"is required: {sig.source} holds several "
+                         "channels (" + ", ".join(sig.channels) + ")")
+
+
+def add_input_flags(p: argparse.ArgumentParser) -> None:
+    """FILE, ``--channel`` and ``--fs`` of the commands that read one signal file."""
+    p.add_argument("file", metavar="FILE",
+                   help="signal file: .npz/.csv/.mat of 'gearvib simulate', or a measurement "
+                        "(CSV with a header row, .npz, .mat v5/v7.3, .wav)")
+    p.add_argument("--channel", default=None, metavar="NAME",
+                   help="channel to analyse, any name the file has (default: node4_y, or "
+                        "the file's only channel)")
+    p.add_argument("--fs", type=float, default=None, metavar="HZ",
+                   help="sampling rate [Hz]: overrides the file's, or supplies it where the "
+                        "file has none (default: the file's fs, else its time column)")
+
+
 def register(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", metavar="FILE", help="signal file (.npz, .csv, .mat)")
-    p.add_argument("--channel", default="node4_y", metavar="NAME",
-                   help="channel node{N}_{x|y|theta} (default: node4_y)")
-    common.add_rpm(p, None, "speed of the shaft of the --teeth gear (default: the file's meta)")
+    add_input_flags(p)
+    common.add_rpm(p, None, "speed of the shaft of the --teeth gear (default: the file's meta; "
+                            "required for a measurement)")
     add_gear_flags(p)
     common.add_config(p)
-    common.add_out(p, None, "also write the JSON object to this file")
+    common.add_out(p, None, "also write the JSON object to this file (.json)")
     common.add_json(p)
 
 
 def run(args: argparse.Namespace) -> int:
-    from gearvib.io import atomic_path, load_signals, provenance
+    from gearvib.io import atomic_path, channel_unit, check_output_path, load_signals, provenance
     from gearvib.signals import indicators
     from gearvib.signals.indicators import mesh_frequency
 
-    sig = load_signals(args.file)
-    x = sig.channel(args.channel)
+    if args.out:
+        out = check_output_path(args.out, flag="--out", suffixes=(".json",),
+                                inputs=[("FILE", args.file), ("--config", args.config)])
+    sig = load_signals(args.file, fs=args.fs, flag="FILE")
+    name = pick_channel(sig, args.channel)
+    x = sig.channel(name, flag="--channel")
     g = gear_setup(args, sig.meta)
-    common.info(f"{args.file}: {args.channel}, {x.size} samples at {sig.fs:g} Hz, "
+    common.info(f"{args.file}: {name}, {x.size} samples at {sig.fs:g} Hz, "
                 f"{g['rpm']:g} rpm, {g['teeth']} teeth", quiet=args.json)
-    res = indicators(x, sig.fs, g["rpm"], g["teeth"], teeth_mate=g["teeth_mate"],
-                     cracked=g["cracked"], band=args.band)
-    meta = {"file": str(args.file), "channel": args.channel, "fs": sig.fs, **g,
-            "mesh_frequency": mesh_frequency(g["rpm"], g["teeth"]), "band": args.band}
+    try:
+        res = indicators(x, sig.fs, g["rpm"], g["teeth"], teeth_mate=g["teeth_mate"],
+                         cracked=g["cracked"], band=args.band)
+    except ParameterError as exc:
+        if exc.name != "signal":
+            raise
+        raise ParameterError(f"channel {name} of {args.file}", exc.value, exc.valid) from None
+    unit = channel_unit(name)
+    meta = {"file": str(args.file), "channel": name, "channel_unit": unit, "fs": sig.fs, **g,
+            "mesh_frequency": mesh_frequency(g["rpm"], g["teeth"]), "band": args.band,
+            "units": indicator_units(unit)}
     obj = {**res, "meta": meta}
     if args.out:
-        out = Path(args.out)
         record = {**obj, "provenance": provenance({**meta, "source_meta": sig.meta})}
         with atomic_path(out) as tmp:
             tmp.write_text(json.dumps(common._plain(record), indent=1, allow_nan=False))
@@ -122,6 +174,29 @@ def run(args: argparse.Namespace) -> int:
         common.emit_json(obj)
     else:
         w = max(len(k) for k in res)
+        units = meta["units"]
         for k, v in res.items():
-            print(f"{k:<{w}}  {v:.6g}")
+            print(f"{k:<{w}}  {v:.6g}  [{units[k]}]")
     return 0
+
+
+#: unit of each indicator: "signal" = the channel's unit, "Hz", "dB" or "-" (dimensionless)
+INDICATOR_UNITS = {"rms": "signal", "peak": "signal", "peak_to_peak": "signal",
+                   "sideband_index": "signal", "sk_max_frequency": "Hz",
+                   "kurtogram_center": "Hz", "kurtogram_bandwidth": "Hz",
+                   "envelope_snr": "dB", "energy_operator": "-"}
+
+
+def indicator_units(unit: str) -> dict[str, str]:
+    """Unit of every key of :func:`gearvib.signals.indicators` for a channel in ``unit``."""
+    from gearvib.signals.indicators import INDICATOR_NAMES
+
+    out = {}
+    for k in INDICATOR_NAMES:
+        u = INDICATOR_UNITS.get(k, "-")
+        out[k] = unit if u == "signal" else u
+    out["mesh_frequency"] = "Hz"
+    out["fs"] = "Hz"
+    out["rpm"] = "rpm"
+    out["band"] = "Hz"
+    return out

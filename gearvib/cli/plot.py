@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 
 from gearvib.cli import common
-from gearvib.cli.indicators import add_gear_flags, gear_setup
+from gearvib.cli.indicators import add_gear_flags, add_input_flags, gear_setup, pick_channel
+from gearvib.errors import ParameterError
 
 COMMAND = "plot"
 HELP = "PNG of a channel: time series, spectrum, spectrogram or STFT of the envelope"
@@ -24,11 +25,9 @@ Draw one channel of a signal file as a PNG:
 
 
 def register(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", metavar="FILE", help="signal file (.npz, .csv, .mat)")
+    add_input_flags(p)
     p.add_argument("--kind", choices=KINDS, default="envelope-stft",
                    help="what to draw (default: envelope-stft)")
-    p.add_argument("--channel", default="node4_y", metavar="NAME",
-                   help="channel node{N}_{x|y|theta} (default: node4_y)")
     common.add_rpm(p, None, "speed of the shaft of the --teeth gear, for the mesh frequency "
                             "(default: the file's meta; needed by envelope-stft without --band)")
     add_gear_flags(p)
@@ -41,46 +40,82 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_json(p)
 
 
+#: names the layers below give parameters -> the flags of this command
+FLAGS = {"rpm": "--rpm", "teeth": "--teeth", "band": "--band", "fmax": "--fmax",
+         "nperseg": "--nperseg", "fs": "--fs", "mesh_frequency": "--rpm/--teeth"}
+
+#: the flags each kind uses (any other gear/frequency flag given is refused, with the reason)
+USES = {
+    "time": set(),
+    "spectrum": {"rpm", "teeth", "fmax"},
+    "spectrogram": {"fmax", "nperseg"},
+    "envelope-stft": {"rpm", "teeth", "band", "fmax", "nperseg"},
+}
+WHY = {
+    "time": "a time plot marks no frequency",
+    "spectrum": "the amplitude spectrum is neither demodulated nor framed, and marks the "
+                "mesh harmonics of --rpm/--teeth only",
+    "spectrogram": "the raw-signal spectrogram marks no gear frequency",
+    "envelope-stft": "the envelope STFT uses the mesh frequency of --rpm/--teeth only",
+}
+
+
+def _refuse_unused(args: argparse.Namespace) -> None:
+    for name in ("rpm", "teeth", "teeth_mate", "cracked", "band", "fmax", "nperseg"):
+        if getattr(args, name) is not None and name not in USES[args.kind]:
+            flag = "--" + name.replace("_", "-")
+            raise ParameterError(flag, getattr(args, name),
+                                 f"does not apply to --kind {args.kind}: {WHY[args.kind]}")
+
+
 def run(args: argparse.Namespace) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gearvib.errors import ParameterError
-    from gearvib.io import load_signals
+    from gearvib.errors import check_int, check_range
+    from gearvib.io import channel_unit, check_output_path, load_signals
     from gearvib.signals import amplitude_spectrum, envelope_stft, spectrogram
     from gearvib.signals._plotting import save_figure
     from gearvib.signals.indicators import mesh_frequency
 
     out = Path(args.out) if args.out else Path(args.file).with_name(
         f"{Path(args.file).stem}_{args.kind}.png")
-    if out.suffix.lower() != ".png":
-        raise ParameterError("out", str(out), "must end in .png")
-    if args.fmax is not None and not args.fmax > 0:
-        raise ParameterError("fmax", args.fmax, "must be > 0 Hz")
-    sig = load_signals(args.file)
-    x = sig.channel(args.channel)
+    out = check_output_path(out, flag="--out", suffixes=(".png",),
+                            inputs=[("FILE", args.file), ("--config", args.config)])
+    _refuse_unused(args)
+    if args.fmax is not None:
+        check_range("--fmax", args.fmax, 0.0, None, low_inclusive=False, unit="Hz")
+    if args.nperseg is not None:
+        check_int("--nperseg", args.nperseg, 4, 10**8)
+    sig = load_signals(args.file, fs=args.fs, flag="FILE")
+    name = pick_channel(sig, args.channel)
+    x = sig.channel(name, flag="--channel")
     fm = None
-    try:
-        g = gear_setup(args, sig.meta)
-        fm = mesh_frequency(g["rpm"], g["teeth"])
-    except ParameterError:
-        if args.kind == "envelope-stft" and args.band is None:
-            raise
-    title = f"{Path(args.file).name}: {args.channel}"
+    if args.kind in ("spectrum", "envelope-stft"):
+        try:
+            g = gear_setup(args, sig.meta)
+            fm = mesh_frequency(g["rpm"], g["teeth"])
+        except ParameterError as exc:
+            # only a missing speed is tolerated where the picture needs none
+            if exc.value is not None or (args.kind == "envelope-stft" and args.band is None):
+                raise
+    title = f"{Path(args.file).name}: {name}"
+    unit = channel_unit(name)
     if args.kind == "time":
         fig, ax = plt.subplots(figsize=(8, 3.5), constrained_layout=True)
         ax.plot(sig.time, x, lw=0.5)
         ax.set_xlabel("time [s]")
-        ax.set_ylabel("acceleration [m/s²]")
+        ax.set_ylabel(f"{name} [{unit}]")
         ax.set_title(title)
     elif args.kind == "spectrum":
         spec = amplitude_spectrum(x, sig.fs, "hann")
         marks = {}
         if fm is not None:
             marks = {f"{h}×f_m": h * fm for h in range(1, 6) if h * fm < sig.fs / 2}
-        ax = spec.plot(fmax=args.fmax or (6 * fm if fm else None), marks=marks)
+        fmax = args.fmax or (min(6 * fm, sig.fs / 2) if fm else None)
+        ax = spec.plot(fmax=fmax, marks=marks)
         fig = ax.figure
         ax.set_title(f"{title}, amplitude spectrum")
     elif args.kind == "spectrogram":
@@ -96,5 +131,6 @@ def run(args: argparse.Namespace) -> int:
     save_figure(fig, out)
     common.info(f"wrote {out}", quiet=args.json)
     if args.json:
-        common.emit_json({"out": str(out), "kind": args.kind, "channel": args.channel})
+        common.emit_json({"out": str(out), "kind": args.kind, "channel": name,
+                          "channel_unit": unit})
     return 0

@@ -83,6 +83,29 @@ def cracked_gear(rpm: float, teeth: int, teeth_mate: int | None = None,
     return float(rpm) * int(teeth) / tm, tm
 
 
+def minimum_record_length(rpm: float, teeth: int, teeth_mate: int | None = None,
+                          cracked: str = "gear", min_revolutions: int = 2) -> float:
+    """Shortest record [s] :func:`indicators` accepts (a strict lower bound).
+
+    Three needs, the largest wins (f_c: rotation frequency [Hz] of the cracked
+    gear's shaft, f_o: of the other shaft):
+
+    * the TSA averages ``min_revolutions`` whole revolutions: ``T >= m / f_c``;
+    * the envelope-spectrum SNR separates the harmonics of f_c with a search
+      half-width ``tol = df`` and bins ``df = 1 / T``: ``f_c / 2 > 2 df``, i.e.
+      ``T > 4 / f_c`` (0.48 s at 500 rpm on 66 teeth; :func:`envelope_snr`);
+    * the non-synchronous part removes one revolution of the other shaft:
+      ``T >= 1 / f_o`` (only with ``teeth_mate``).
+    """
+    rpm_c, _ = cracked_gear(rpm, teeth, teeth_mate, cracked)
+    f_c = rpm_c / 60.0
+    need = max(min_revolutions / f_c, 4.0 / f_c)
+    if teeth_mate is not None:
+        f_o = (rpm * teeth / teeth_mate if cracked == "gear" else rpm) / 60.0
+        need = max(need, 1.0 / f_o)
+    return float(need)
+
+
 def indicators(signal: Any, fs: float, rpm: float, teeth: int, *,
                teeth_mate: int | None = None, cracked: str = "gear",
                band: Any = None, harmonics: int | None = None, sidebands: int = 1,
@@ -122,6 +145,15 @@ def indicators(signal: Any, fs: float, rpm: float, teeth: int, *,
     teeth = check_teeth("teeth", teeth)
     if teeth_mate is not None:
         check_teeth("teeth_mate", teeth_mate)
+    if float(np.ptp(x)) == 0.0:
+        raise ParameterError("signal", f"constant ({x[0]:g} in every sample)",
+                             "must vary: a constant record has no vibration to analyse")
+    t_min = minimum_record_length(float(rpm), teeth, teeth_mate, cracked, min_revolutions)
+    if not x.size / fs > t_min:
+        raise ParameterError(
+            "signal", f"{x.size / fs:.4g} s ({x.size} samples at {fs:g} Hz)",
+            f"must be longer than {t_min:.4g} s at {float(rpm):g} rpm (4 revolutions of the "
+            "cracked gear's shaft for the envelope-spectrum SNR, 2 for the TSA)")
     fm = mesh_frequency(float(rpm), teeth)
     b = resolve_band(fs, band, fm)
     rpm_c, z = cracked_gear(float(rpm), teeth, teeth_mate, cracked)

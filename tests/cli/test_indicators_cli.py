@@ -60,7 +60,7 @@ def test_text_output_and_rpm_from_the_file_meta(tmp_path, capsys):
         (["--rpm", "-5"], "rpm"),
         (["--teeth", "0"], "teeth"),
         (["--band", "500", "20000"], "band"),
-        (["--cracked", "mate", "--teeth", "66"], "teeth_mate"),
+        (["--cracked", "mate", "--teeth", "40"], "--teeth-mate"),  # mate of 40 teeth unknown
     ],
 )
 def test_bad_input_exits_2_naming_the_parameter(tmp_path, capsys, extra, name):

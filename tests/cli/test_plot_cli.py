@@ -23,8 +23,9 @@ def sigfile(tmp_path):
 @pytest.mark.parametrize("kind", ["spectrum", "envelope-stft", "spectrogram", "time"])
 def test_every_kind_writes_a_png(tmp_path, capsys, sigfile, kind):
     out = tmp_path / f"{kind}.png"
-    rc = main(["plot", str(sigfile), "--kind", kind, "--channel", "node4_y", "--rpm", "500",
-               "--teeth", "66", "--out", str(out), "--json"])
+    gear = ["--rpm", "500", "--teeth", "66"] if kind in ("spectrum", "envelope-stft") else []
+    rc = main(["plot", str(sigfile), "--kind", kind, "--channel", "node4_y", *gear,
+               "--out", str(out), "--json"])
     assert rc == 0
     assert json.loads(capsys.readouterr().out)["out"] == str(out)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
