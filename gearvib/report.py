@@ -40,6 +40,7 @@ from gearvib.io import (
     load_mill_forces,
     load_signals,
     plain,
+    png_metadata,
 )
 
 #: Indicators shown in the report's table (all are in the JSON).
@@ -322,7 +323,8 @@ def render_markdown(rep: ChainReport) -> str:
              "wall_seconds": "s", "particle_steps_per_s": "1/s", "omega": "rad/s",
              "critical_speed": "rad/s", "force_x_mean": "N", "force_y_mean": "N",
              "torque_mean": "N·m", "com_angle": "deg", "charge_weight": "N",
-             "duration": "s"}
+             "duration": "s", "drop_height_p95": "m", "n_balls": "count",
+             "n_flights": "count", "seed": "-"}
     for k, v in m.items():
         if isinstance(v, int | float) and not isinstance(v, bool):
             lines.append(f"| {k} [{units.get(k, '-')}] | {v:.6g} |")
@@ -385,6 +387,6 @@ def _save_plot(plot: Callable[..., Any], path: Path) -> Path:
     fig = ax.figure if hasattr(ax, "figure") else plt.gcf()
     fig.tight_layout()
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
+        fig.savefig(tmp, dpi=110, format="png", metadata=png_metadata())
     plt.close(fig)
     return path

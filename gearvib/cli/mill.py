@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
+import os
 from pathlib import Path
 
 from gearvib.cli import common
-from gearvib.errors import ParameterError
+from gearvib.errors import ParameterError, check_range
 
 COMMAND = "mill"
 HELP = "simulate the ball mill by DEM and write the forces of the balls on the drum"
@@ -57,6 +59,9 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vtk", metavar="DIR", default=None,
                    help="write VTK snapshots (balls and liner) for ParaView into DIR")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--force", action="store_true",
+                   help=f"run even beyond the size limits ({MAX_BALLS} balls, "
+                        f"{MAX_MEMORY_FRACTION:.0%} of the machine's memory; see run_size)")
     common.add_json(p)
 
 
@@ -86,6 +91,71 @@ FLAG_OF = {"duration": "--duration", "warmup": "--warmup", "settle_time": "--set
            "fill": "--fill", "speed": "--speed", "ball_diameter": "--ball-diameter"}
 
 
+#: largest ball count run without --force (the paper's cases have 553 balls, docs/mill.md)
+MAX_BALLS = 200_000
+#: largest share of the physical memory a run may be estimated to need without --force
+MAX_MEMORY_FRACTION = 0.5
+#: working memory per ball of the embedded engine, an upper estimate [B] (state, forces,
+#: double-buffered contact lists, cell grid)
+BYTES_PER_BALL = 2048
+#: bytes per ball and snapshot (positions and velocities, 6 float64) [B]
+BYTES_PER_SNAPSHOT_BALL = 48
+
+
+def run_size(scene, settings) -> dict[str, float]:
+    """Estimated size of a DEM run, before any work: balls, steps, memory [B].
+
+    ``memory_bytes`` = balls × (:data:`BYTES_PER_BALL` + snapshots ×
+    :data:`BYTES_PER_SNAPSHOT_BALL`) + recorded samples × 64 B; an upper
+    estimate of the embedded engine's arrays (Yade's own are of the same
+    order per ball). ``particle_steps`` = balls × time steps of settle,
+    warm-up and record.
+    """
+    from gearvib.mill.integrate import choose_time_step
+
+    n = int(scene.n_balls)
+    dt, _ = choose_time_step(scene, settings)
+    total_time = settings.settle_time + settings.warmup + settings.duration
+    steps = total_time / dt
+    n_snap = settings.duration / settings.snapshot_interval + 1
+    samples = settings.duration * settings.output_rate
+    mem = n * (BYTES_PER_BALL + n_snap * BYTES_PER_SNAPSHOT_BALL) + samples * 64
+    return {"n_balls": n, "time_step_s": dt, "steps": steps, "particle_steps": n * steps,
+            "memory_bytes": mem}
+
+
+def physical_memory() -> float:
+    """Physical memory of this machine [B] (inf where unknown)."""
+    try:
+        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
+def check_run_size(scene, settings, force: bool) -> dict[str, float]:
+    """Refuse a run beyond :data:`MAX_BALLS` or the memory limit unless ``force``."""
+    size = run_size(scene, settings)
+    if force:
+        return size
+    d = scene.operating.ball_diameter
+    if size["n_balls"] > MAX_BALLS:
+        raise ParameterError("--ball-diameter", d, f"gives {size['n_balls']:,} balls (estimated "
+                             f"{size['memory_bytes'] / 2**30:.3g} GiB, "
+                             f"{size['particle_steps']:.3g} particle-steps); at most "
+                             f"{MAX_BALLS:,} without --force (raise the diameter or lower "
+                             "--fill)")
+    limit = MAX_MEMORY_FRACTION * physical_memory()
+    if size["memory_bytes"] > limit:
+        raise ParameterError("--duration", settings.duration, f"the run is estimated to need "
+                             f"{size['memory_bytes'] / 2**30:.3g} GiB, more than "
+                             f"{MAX_MEMORY_FRACTION:.0%} of this machine's memory "
+                             f"({limit / 2**30:.3g} GiB); shorten it or give --force")
+    return size
+
+
+FLAGS = {**FLAG_OF, "timeout": "--timeout"}
+
+
 def _as_flag_error(exc: ParameterError, args: argparse.Namespace) -> ParameterError:
     """The same error, named by the flag the user typed (``--fs``, not ``output_rate``).
 
@@ -96,7 +166,7 @@ def _as_flag_error(exc: ParameterError, args: argparse.Namespace) -> ParameterEr
     if flag is None or (exc.name in ("fill", "speed", "ball_diameter")
                         and getattr(args, exc.name) is None):
         return exc
-    return ParameterError(f"{flag} ({exc.name})", exc.value, exc.valid)
+    return ParameterError(flag, exc.value, exc.valid)
 
 
 def _writable_dir(name: str, path: Path) -> None:
@@ -109,27 +179,39 @@ def _writable_dir(name: str, path: Path) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from gearvib.io import check_output_path
     from gearvib.mill.engine import run_mill
     from gearvib.mill.liner import liner_mesh
 
-    out = Path(args.out)
-    if out.suffix.lower() != ".npz":
-        raise ParameterError("out", str(out), "file suffix must be .npz")
-    if args.result is not None and Path(args.result).suffix.lower() not in (".npz", ".parquet"):
-        raise ParameterError("result", args.result, "file suffix must be .npz or .parquet")
+    inputs = [("--config", args.config)]
+    out = check_output_path(args.out, flag="--out", suffixes=(".npz",), inputs=inputs)
+    if args.result is not None:
+        res_path = check_output_path(args.result, flag="--result",
+                                     suffixes=(".npz", ".parquet"), inputs=inputs)
+        if res_path.resolve() == out.resolve():
+            raise ParameterError("--result", args.result, "must differ from --out")
+    if args.engine != "yade" and args.timeout is not None:
+        raise ParameterError("--timeout", args.timeout, "must come with --engine yade (the "
+                             "embedded engine runs in this process; stop it with Ctrl-C)")
+    if args.timeout is not None:
+        check_range("--timeout", args.timeout, 0.0, None, low_inclusive=False, unit="s")
     try:
         scene, settings = build_inputs(args)
     except ParameterError as exc:
         raise _as_flag_error(exc, args) from None
-    _writable_dir("out", out.parent)
-    if args.result is not None:
-        _writable_dir("result", Path(args.result).parent)
     if args.vtk is not None:
-        _writable_dir("vtk", Path(args.vtk))
+        check_output_path(args.vtk, flag="--vtk", directory=True)
+    if args.engine == "yade":
+        check_output_path(out.with_suffix(".yade.log"), flag="--out (its Yade log)")
+    size = check_run_size(scene, settings, args.force)
     liner_mesh(scene)  # an imported liner mesh is checked before any work
+    if args.vtk is not None:
+        _writable_dir("--vtk", Path(args.vtk))
     common.info(f"mill: {scene.n_balls} balls of {scene.operating.ball_diameter * 1e3:g} mm, "
                 f"F_r = {scene.operating.fill:g}, N_r = {scene.operating.speed:g} C_s "
-                f"({scene.omega:.4g} rad/s), engine {args.engine}", quiet=args.json)
+                f"({scene.omega:.4g} rad/s), engine {args.engine}; "
+                f"{size['steps']:.3g} steps, ~{size['memory_bytes'] / 2**20:.3g} MiB",
+                quiet=args.json)
     bar = common.progress(total=1000, desc="mill", unit="‰", enabled=not args.no_progress)
     state = {"n": 0}
 

@@ -23,6 +23,14 @@ interrupted run resumes. Example:
 """
 
 
+class _DeprecatedAlias(argparse.Action):
+    """Store the value like the new flag and say on stderr that the old name is deprecated."""
+
+    def __call__(self, parser, namespace, values, option_string=None):  # noqa: D102
+        common.info(f"gearvib report: {option_string} is deprecated; use --noise")
+        setattr(namespace, self.dest, values)
+
+
 def register(p: argparse.ArgumentParser) -> None:
     common.add_mill_operating_point(p)
     common.add_engine(p)
@@ -30,9 +38,11 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_rpm(p, 500.0)
     common.add_fs(p, 20000.0, "gearbox output sampling frequency")
     common.add_crack(p, 0.30)
-    p.add_argument("--noise-std", type=float, default=1.0, metavar="A",
-                   help="Gaussian measurement noise (mask noise M_n) on every channel [m/s^2] "
-                        "(default: 1)")
+    p.add_argument("--noise", dest="noise", type=float, default=None, metavar="STD",
+                   help="std of Gaussian measurement noise (mask noise M_n) added to every "
+                        "channel [m/s²] (default: 1)")
+    p.add_argument("--noise-std", dest="noise", type=float, action=_DeprecatedAlias,
+                   metavar="STD", help="deprecated alias of --noise")
     common.add_seed(p)
     common.add_config(p)
     p.add_argument("--out", metavar="DIR", default="report",
@@ -40,14 +50,23 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_json(p)
 
 
+#: names the layers below give parameters -> the flags of this command
+FLAGS = {"fill": "--fill", "speed": "--speed", "ball_diameter": "--ball-diameter",
+         "duration": "--duration", "rpm": "--rpm", "fs": "--fs", "crack": "--crack",
+         "noise_std": "--noise", "seed": "--seed", "engine": "--engine"}
+
+
 def run(args: argparse.Namespace) -> int:
     from gearvib.config import load_config, section_from_config
+    from gearvib.io import check_output_folder
     from gearvib.report import ChainSettings, run_chain
 
+    check_output_folder(args.out, flag="--out")
     cfg = load_config(args.config)
     settings = ChainSettings(fill=args.fill, speed=args.speed, ball_diameter=args.ball_diameter,
                              engine=args.engine, duration=args.duration, rpm=args.rpm,
-                             fs=args.fs, crack=args.crack, noise_std=args.noise_std,
+                             fs=args.fs, crack=args.crack,
+                             noise_std=1.0 if args.noise is None else args.noise,
                              seed=args.seed)
     scene = section_from_config("mill", cfg)
     gearbox = section_from_config("gearbox", cfg)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
-from pathlib import Path
 
 from gearvib.cli import common
 from gearvib.errors import ParameterError, check_choice
@@ -33,7 +32,8 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_fs(p, 20000.0, "output sampling frequency")
     common.add_crack(p, 0.0)
     p.add_argument("--eccentricity", type=float, default=1e-6, metavar="M",
-                   help="eccentricity of the eccentric gear [m] (paper §4.2; default: 1e-06)")
+                   help="eccentricity of the eccentric gear [m] in [0, 1e-3] (paper §4.2; "
+                        "default: 1e-06)")
     p.add_argument("--mill-forces", metavar="FILE", default=None,
                    help="forces file of 'gearvib mill' (.npz: time, force_x, force_y, torque); "
                         "applied to node 8 (paper Eq. 19)")
@@ -54,32 +54,46 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_json(p)
 
 
+#: names the layers below give parameters -> the flags of this command
+FLAGS = {"rpm": "--rpm", "duration": "--duration", "fs": "--fs", "crack": "--crack",
+         "eccentricity": "--eccentricity", "noise_std": "--noise", "seed": "--seed",
+         "channels": "--channels", "mill_forces": "--mill-forces"}
+
+
 def run(args: argparse.Namespace) -> int:
     from gearvib.config import load_config, section_from_config
-    from gearvib.io import SIGNAL_SUFFIXES, load_mill_forces
+    from gearvib.io import SIGNAL_SUFFIXES, check_output_path, load_mill_forces
     from gearvib.model.assembly import assemble
     from gearvib.model.simulate import simulate
 
-    out = Path(args.out)
-    if out.suffix.lower() not in SIGNAL_SUFFIXES:
-        raise ParameterError("out", str(out), "file suffix must be one of "
-                             + ", ".join(SIGNAL_SUFFIXES))
+    out = check_output_path(args.out, flag="--out", suffixes=SIGNAL_SUFFIXES,
+                            inputs=[("--mill-forces", args.mill_forces),
+                                    ("--config", args.config)])
+    if args.mill_forces is None:
+        for flag, value in (("--mill-policy", args.mill_policy),
+                            ("--mill-torque", args.mill_torque)):
+            if value is not None:
+                raise ParameterError(flag, value, "must come with --mill-forces FILE (it "
+                                     "says how to use the mill record; there is none)")
     params = section_from_config("gearbox", load_config(args.config))
     loads = params.loads
     if args.mill_policy is not None:
         loads = dataclasses.replace(loads, mill_policy=check_choice(
-            "mill-policy", args.mill_policy, ("error", "tile", "zero")))
+            "--mill-policy", args.mill_policy, ("error", "tile", "zero")))
     if args.mill_torque is not None:
         loads = dataclasses.replace(loads, mill_torque=args.mill_torque)
     params = dataclasses.replace(params, loads=loads)
     labels = assemble(params).dof_labels
     channels = None
-    if args.channels:
+    if args.channels is not None:
         channels = [c.strip() for c in args.channels.split(",") if c.strip()]
+        if not channels:
+            raise ParameterError("--channels", args.channels, "must name at least one channel, "
+                                 "e.g. node4_y,node5_y (leave the flag out for all)")
         for c in channels:
             if c not in labels:
-                raise ParameterError("channel", c, "must be one of " + ", ".join(labels))
-    mill = load_mill_forces(args.mill_forces) if args.mill_forces else None
+                raise ParameterError("--channels", c, "must be one of " + ", ".join(labels))
+    mill = load_mill_forces(args.mill_forces, flag="--mill-forces") if args.mill_forces else None
 
     resp = simulate(params, rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
                     eccentricity=args.eccentricity, mill_forces=mill, noise_std=args.noise,
@@ -95,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         summary = resp.summary(channels)
         summary.update({"out": str(path), "crack": args.crack, "eccentricity_m": args.eccentricity,
-                        "mill_forces": args.mill_forces, "noise_std": args.noise,
+                        "mill_forces": args.mill_forces, "noise_m_s2": args.noise,
                         "seed": args.seed, "channels": channels or list(labels)})
         common.emit_json(summary)
     return 0

@@ -75,7 +75,11 @@ class GearboxResponse:
         return self.to_signal_set(channels).save(path)
 
     def summary(self, channels: list[str] | tuple[str, ...] | None = None) -> dict[str, Any]:
-        """Plain-value summary: frequencies, sizes and the RMS of each channel [m/s²]."""
+        """Plain-value summary: frequencies, sizes and the RMS of each channel.
+
+        ``rms_m_s2`` holds the lateral channels (``node{N}_x|y``) [m/s²],
+        ``rms_rad_s2`` the torsional ones (``node{N}_theta``) [rad/s²].
+        """
         names = list(self.labels) if channels is None else list(channels)
         rms = {n: float(np.sqrt(np.mean(self.channel(n) ** 2))) for n in names}
         return {
@@ -83,7 +87,8 @@ class GearboxResponse:
             "fs_hz": float(self.fs),
             "n_samples": int(self.time.size),
             **{k: v for k, v in self.info.items() if k != "node_z_m"},
-            "rms_m_s2": rms,
+            "rms_m_s2": {n: v for n, v in rms.items() if not n.endswith("_theta")},
+            "rms_rad_s2": {n: v for n, v in rms.items() if n.endswith("_theta")},
         }
 
     def plot(self, channel: str = "node4_y", kind: str = "time", ax=None,

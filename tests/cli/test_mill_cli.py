@@ -41,7 +41,7 @@ def test_mill_writes_the_forces_contract_and_json(tmp_path, capsys):
     (["--duration", "-1"], "--duration", "(0, 3600]"),
     (["--fs", "0"], "--fs", "[1, 1e+07] Hz"),
     (["--settle", "-1"], "--settle", "[0, 60] s"),
-    (["--out", "forces.csv"], "out", ".npz"),
+    (["--out", "forces.csv"], "--out", ".npz"),
 ])
 def test_bad_input_exits_2_naming_the_parameter(tmp_path, capsys, flags, name, valid):
     args = ["mill", "--out", str(tmp_path / "f.npz"), *FAST, *flags]
@@ -59,7 +59,7 @@ def test_folder_that_cannot_be_created_is_refused_before_any_work(tmp_path, caps
     # a 1000 s run: it would take hours if the check came after the work
     assert main(["mill", "--out", str(tmp_path / "f.npz"), "--vtk", str(blocker / "vtk"),
                  "--duration", "1000", "--no-progress"]) == 2
-    assert "invalid vtk" in capsys.readouterr().err
+    assert "invalid --vtk" in capsys.readouterr().err
 
 
 def test_bad_config_values_exit_2(tmp_path, capsys):

@@ -64,14 +64,19 @@ def test_mill_forces_file(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, name",
     [
-        (["--duration", "-1"], "duration"),
-        (["--duration", "nan"], "duration"),
-        (["--fs", "2000"], "fs"),
-        (["--crack", "1.0"], "crack"),
-        (["--crack", "-0.2"], "crack"),
-        (["--channels", "node9_x"], "channel"),
-        (["--out", "x.txt"], "out"),
-        (["--mill-forces", "does-not-exist.npz"], "mill-forces"),
+        (["--duration", "-1"], "--duration"),
+        (["--duration", "nan"], "--duration"),
+        (["--fs", "2000"], "--fs"),
+        (["--crack", "1.0"], "--crack"),
+        (["--crack", "-0.2"], "--crack"),
+        (["--channels", "node9_x"], "--channels"),
+        (["--channels", ","], "--channels"),
+        (["--out", "x.txt"], "--out"),
+        (["--mill-forces", "does-not-exist.npz"], "--mill-forces"),
+        (["--mill-policy", "tile"], "--mill-policy"),  # no mill record to tile
+        (["--mill-torque", "full"], "--mill-torque"),
+        (["--noise", "-1"], "--noise"),
+        (["--eccentricity", "-1e-6"], "--eccentricity"),  # a negative number, not a flag
     ],
 )
 def test_bad_input_exit_2(tmp_path, capsys, argv, name):
