@@ -19,6 +19,8 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import math
+import re
+import textwrap
 import tomllib
 import types
 import typing
@@ -173,8 +175,70 @@ def _coerce(name: str, value: Any, hint: Any, current: Any) -> Any:
     return value
 
 
-def to_toml(config: Mapping[str, Any]) -> str:
-    """Serialise nested plain dicts to TOML (tables for nested dicts)."""
+def _attribute_docs(cls: type) -> dict[str, str]:
+    """``name -> description`` from the numpydoc ``Attributes`` section of ``cls`` (or a base).
+
+    A dataclass without a docstring of its own gets an automatic signature as
+    ``__doc__``; the first class of the MRO with an ``Attributes`` section wins.
+    """
+    for klass in getattr(cls, "__mro__", (cls,)):
+        doc = klass.__dict__.get("__doc__") or ""
+        m = re.search(r"^\s*Attributes\n\s*-+\n(.*?)(?:^\s*\w[^\n]*\n\s*-{3,}\n|\Z)",
+                      doc, re.S | re.M)
+        if not m:
+            continue
+        block = textwrap.dedent(m.group(1))
+        desc: dict[str, str] = {}
+        current: list[str] = []
+        for line in block.splitlines():
+            head = re.match(r"^(\w[\w, ]*?)\s*:\s*\S", line)
+            if head and not line.startswith((" ", "\t")):
+                current = [n.strip() for n in head.group(1).split(",")]
+                for n in current:
+                    desc[n] = ""
+            elif current:
+                for n in current:
+                    desc[n] += " " + line.strip()
+        return desc
+    return {}
+
+
+def field_units(obj: Any, prefix: str = "") -> dict[str, str]:
+    """``dotted.key -> unit`` of every field of dataclass ``obj`` (recursively).
+
+    The unit is the first ``[...]`` of the field's description in its class's
+    numpydoc ``Attributes`` section (the standard: every docstring names its
+    unit); text choices are ``"choice"``, integers without a unit ``"count"``.
+    """
+    units: dict[str, str] = {}
+    docs = _attribute_docs(type(obj))
+    for f in dataclasses.fields(obj):
+        key = f"{prefix}.{f.name}" if prefix else f.name
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value) and not isinstance(value, type):
+            units.update(field_units(value, key))
+            continue
+        m = re.search(r"\[([^\]]+)\]", docs.get(f.name, ""))
+        if m:
+            units[key] = m.group(1)
+        elif isinstance(value, str) or value is None and "str" in str(f.type):
+            units[key] = "choice"
+        elif isinstance(value, bool):
+            units[key] = "true/false"
+        elif isinstance(value, int):
+            units[key] = "count"
+        else:
+            units[key] = "-"
+    return units
+
+
+def to_toml(config: Mapping[str, Any], units: Mapping[str, str] | None = None) -> str:
+    """Serialise nested plain dicts to TOML (tables for nested dicts).
+
+    With ``units`` (``dotted.key -> unit``) every value line ends in a
+    ``# [unit]`` comment.
+    """
+    units = units or {}
     lines: list[str] = []
 
     def emit(table: Mapping[str, Any], path: list[str]) -> None:
@@ -185,10 +249,12 @@ def to_toml(config: Mapping[str, Any]) -> str:
                 lines.append("")
             lines.append("[" + ".".join(path) + "]")
         for k, v in scalars.items():
+            unit = units.get(".".join([*path, k]))
+            tail = f"  # [{unit}]" if unit else ""
             if v is None:
-                lines.append(f"# {k} = (unset)")
+                lines.append(f"# {k} = (unset){tail}")
             else:
-                lines.append(f"{k} = {_toml_value(v)}")
+                lines.append(f"{k} = {_toml_value(v)}{tail}")
         for k, v in subtables.items():
             emit(v, [*path, k])
 

@@ -429,9 +429,10 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
     ``arrays`` / ``params`` as :func:`yade_input` makes them (tests build
     their own, e.g. one ball shot at a facet). The log (Yade's stdout and
     stderr) is written to ``<workdir>/yade.log`` and copied to ``log_path``
-    when given; the work directory is removed after a successful run unless
-    ``keep_workdir`` or ``workdir`` was given. Raises EngineError (with the
-    log's tail) when Yade fails, times out or writes no result.
+    when given; a work directory of its own is removed after *every* run —
+    success, failure, timeout, a killed Yade or an interrupt — unless
+    ``keep_workdir``; a ``workdir`` given is kept. Raises EngineError (with
+    the log's tail) when Yade fails, times out or writes no result.
     """
     threads = check_int("threads", threads, 1, 4096)
     if timeout is not None:
@@ -440,6 +441,23 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
     inst = require_yade()
     own_dir = workdir is None
     wd = Path(tempfile.mkdtemp(prefix="gearvib-yade-")) if own_dir else Path(workdir)
+    try:
+        return _run_in(wd, inst, arrays, params, threads=threads, timeout=timeout,
+                       launcher=launcher, progress=progress, log_path=log_path,
+                       keep=(not own_dir) or keep_workdir)
+    finally:
+        # a folder of our own never outlives the call: not after success, failure,
+        # a timeout, a killed Yade or an interrupt (unless keep_workdir asks for it)
+        if own_dir and not keep_workdir:
+            shutil.rmtree(wd, ignore_errors=True)
+
+
+def _run_in(wd: Path, inst: YadeInstallation, arrays: dict[str, np.ndarray],
+            params: dict[str, Any], *, threads: int, timeout: float | None, launcher: str,
+            progress: Callable[[float], None] | bool | None,
+            log_path: str | os.PathLike[str] | None, keep: bool,
+            ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """The body of :func:`run_yade_raw` inside the work folder ``wd``."""
     wd.mkdir(parents=True, exist_ok=True)
     script = wd / SCRIPT_NAME
     script.write_text(script_source())
@@ -503,19 +521,20 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
         with atomic_path(log_path) as tmp:
             shutil.copyfile(log, tmp)
     log_tail = "\n".join(tail)
+    where = (str(log_path) if log_path is not None else str(log) if keep
+             else "removed with the work folder; pass log_path to keep it")
     if timed_out:
-        raise EngineError(f"Yade run exceeded the timeout of {timeout:g} s (log: {log}); "
+        raise EngineError(f"Yade run exceeded the timeout of {timeout:g} s (log: {where}); "
                           f"last lines:\n{log_tail}")
     if rc != 0 or not out_path.is_file():
-        raise EngineError(f"Yade failed with exit status {rc} (log: {log}); last lines:\n"
+        raise EngineError(f"Yade failed with exit status {rc} (log: {where}); last lines:\n"
                           f"{log_tail}")
     with np.load(out_path, allow_pickle=False) as z:
         out = {k: np.array(z[k]) for k in z.files}
     info = {"wall_seconds": wall, "log": str(log_path or log), "command": cmd,
             "threads": threads, "launcher": launcher, "yade_version": inst.version,
             "log_text": log.read_text()[-20000:]}
-    if own_dir and not keep_workdir:
-        shutil.rmtree(wd, ignore_errors=True)
+    if not keep:
         if log_path is None:
             info["log"] = ""
     else:
