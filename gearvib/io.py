@@ -326,6 +326,13 @@ def _read_npz(path: Path, flag: str, expected: str) -> dict[str, np.ndarray]:
     if path.stat().st_size == 0:
         raise file_error(flag, path, "the file is empty", expected)
     try:
+        import zipfile
+
+        if zipfile.is_zipfile(path):  # every member's CRC, so that flipped bits are caught
+            with zipfile.ZipFile(path) as zf:
+                bad = zf.testzip()
+            if bad is not None:
+                raise ValueError(f"member {bad} fails its CRC check (corrupt file)")
         with np.load(path, allow_pickle=False) as z:
             if not hasattr(z, "files"):
                 raise ValueError("a single .npy array, not an .npz archive")
