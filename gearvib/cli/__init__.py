@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import re
 import sys
 from collections.abc import Sequence
 
@@ -75,44 +76,15 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         mod.register(p)
+        p._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 - see NEGATIVE_NUMBER
         p.set_defaults(_run=mod.run)
     return parser
 
 
-def _value_options(parser: argparse.ArgumentParser) -> set[str]:
-    """Every option string (all commands) that takes exactly one value."""
-    opts: set[str] = set()
-    for action in parser._actions:  # noqa: SLF001 - argparse has no public walk
-        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
-            for sub in action.choices.values():
-                opts |= _value_options(sub)
-        elif action.option_strings and action.nargs is None and action.const is None:
-            opts.update(action.option_strings)
-    return opts
-
-
-def _join_negative_numbers(argv: list[str], options: set[str]) -> list[str]:
-    """``--flag -1e-6`` -> ``--flag=-1e-6`` where ``--flag`` takes one value."""
-    out: list[str] = []
-    i = 0
-    while i < len(argv):
-        tok = argv[i]
-        nxt = argv[i + 1] if i + 1 < len(argv) else None
-        if tok in options and nxt is not None and nxt.startswith("-") and _is_float(nxt):
-            out.append(f"{tok}={nxt}")
-            i += 2
-            continue
-        out.append(tok)
-        i += 1
-    return out
-
-
-def _is_float(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
+#: what argparse reads as a negative number (a value), not as a flag: any float
+#: spelling, exponent, inf and nan included (argparse's own pattern misses "-1e-6")
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                             re.IGNORECASE)
 
 
 def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
@@ -128,7 +100,7 @@ def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = parser.parse_args(_join_negative_numbers(argv, _value_options(parser)))
+    args = parser.parse_args(argv)
     flags = getattr(sys.modules.get(args._run.__module__), "FLAGS", {})
     try:
         return int(args._run(args) or 0)

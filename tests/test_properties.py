@@ -1,0 +1,208 @@
+"""Property-based tests (hypothesis): random bytes, values and arrays in and out of range.
+
+For every command and the public API: a valid result or
+:class:`~gearvib.errors.ParameterError` (exit status 2), never another
+exception (a traceback), never a changed input file. Examples are bounded so
+the file runs in seconds.
+"""
+
+import contextlib
+import io
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from gearvib.cli import main
+from gearvib.errors import ParameterError
+from gearvib.io import SignalSet, check_output_path, load_mill_forces, load_signals
+from gearvib.signals import indicators
+
+FAST = settings(max_examples=30, deadline=None, derandomize=True, database=None,
+                suppress_health_check=[HealthCheck.too_slow])
+SLOWER = settings(max_examples=12, deadline=None, derandomize=True, database=None,
+                  suppress_health_check=[HealthCheck.too_slow])
+
+#: floats in and far out of every range, the non-finite ones included
+ANY_FLOAT = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
+                      st.sampled_from([0.0, -1.0, 1e-300, 1e300, math.nan, -math.inf]))
+
+
+def cli(*argv: object) -> tuple[int, str, str]:
+    """Run ``gearvib`` in-process; (status, stdout, stderr), SystemExit of argparse included."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main([str(a) for a in argv])
+        except SystemExit as exc:  # argparse: a value that is not a number at all
+            rc = exc.code
+    return rc, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def folder():
+    with tempfile.TemporaryDirectory() as d:
+        yield Path(d)
+
+
+@pytest.fixture(scope="module")
+def good_signal(folder):
+    t = np.arange(6000) / 1e4
+    x = np.cos(2 * np.pi * 550 * t) + 0.1 * np.random.default_rng(0).standard_normal(t.size)
+    return SignalSet(t, 1e4, {"node4_y": x}, {"parameters": {"run": {"rpm": 500.0}}}).save(
+        folder / "good.npz")
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".csv", ".mat", ".wav"])
+@FAST
+@given(data=st.binary(max_size=600))
+def test_random_bytes_never_a_traceback(folder, suffix, data):
+    f = folder / f"rnd{suffix}"
+    f.write_bytes(data)
+    try:
+        s = load_signals(f)
+    except ParameterError as exc:
+        assert str(f) in str(exc) or exc.name == "--fs"
+    else:
+        assert isinstance(s, SignalSet)
+    rc, out, err = cli("indicators", f, "--rpm", 500)
+    assert rc in (0, 2) and "Traceback" not in err
+    assert f.read_bytes() == data  # the input is never changed
+
+
+@SLOWER
+@given(cut=st.integers(0, 20000), flip=st.integers(0, 20000))
+def test_truncated_or_flipped_real_files(folder, good_signal, cut, flip):
+    good = good_signal.read_bytes()
+    data = bytearray(good[: min(cut, len(good))])
+    if data:
+        data[flip % len(data)] ^= 0x5A
+    f = folder / "cut.npz"
+    f.write_bytes(bytes(data))
+    with contextlib.suppress(ParameterError):
+        load_signals(f)
+    with contextlib.suppress(ParameterError):
+        load_mill_forces(f)
+    rc, _, err = cli("simulate", "--duration", 0.01, "--mill-forces", f,
+                     "--out", folder / "o.npz")
+    assert rc in (0, 2) and "Traceback" not in err
+    assert f.read_bytes() == bytes(data)
+
+
+@FAST
+@given(text=st.one_of(st.binary(max_size=300).map(lambda b: b.decode("latin-1")),
+                      st.text(max_size=300),
+                      st.sampled_from(["[mill]\nfill = 2\n", "[gearbox]\nx = 1\n",
+                                       "[mill.operating]\nfill = nan\n", "mill = 3\n",
+                                       "[gearbox.input_gear]\nteeth = 1.5\n"])))
+def test_random_config_files(folder, text):
+    f = folder / "c.toml"
+    f.write_bytes(text.encode("utf-8", "surrogatepass") if text.isascii() else
+                  text.encode("latin-1", "replace"))
+    before = f.read_bytes()
+    rc, _, err = cli("config", "show", "--config", f)
+    assert rc in (0, 2) and "Traceback" not in err
+    if rc == 2:
+        assert "--config" in err or str(f) in err
+    assert f.read_bytes() == before
+
+
+@SLOWER
+@given(rpm=ANY_FLOAT, teeth=st.integers(-5, 400), fs=st.one_of(st.none(), ANY_FLOAT),
+       band=st.one_of(st.none(), st.tuples(ANY_FLOAT, ANY_FLOAT)))
+def test_indicators_flags(folder, good_signal, rpm, teeth, fs, band):
+    before = good_signal.read_bytes()
+    argv = ["indicators", good_signal, f"--rpm={rpm}", "--teeth", teeth]
+    if fs is not None:
+        argv.append(f"--fs={fs}")
+    if band is not None:
+        argv += ["--band", *map(str, band)]  # "--band 0 -1e+16": a negative value
+    rc, out, err = cli(*argv)
+    assert rc in (0, 2) and "Traceback" not in err, err
+    if rc == 2:
+        assert "error" in err
+    assert good_signal.read_bytes() == before
+
+
+@SLOWER
+@given(kind=st.sampled_from(["time", "spectrum", "spectrogram", "envelope-stft"]),
+       rpm=st.one_of(st.none(), ANY_FLOAT), fmax=st.one_of(st.none(), ANY_FLOAT),
+       nperseg=st.one_of(st.none(), st.integers(-10, 10**7)))
+def test_plot_flags(folder, good_signal, kind, rpm, fmax, nperseg):
+    before = good_signal.read_bytes()
+    argv = ["plot", good_signal, "--kind", kind, "--out", folder / "p.png"]
+    if rpm is not None:
+        argv.append(f"--rpm={rpm}")
+    if fmax is not None:
+        argv.append(f"--fmax={fmax}")
+    if nperseg is not None:
+        argv += ["--nperseg", nperseg]
+    rc, _, err = cli(*argv)
+    assert rc in (0, 2) and "Traceback" not in err, err
+    assert good_signal.read_bytes() == before
+
+
+@SLOWER
+@given(duration=st.one_of(st.floats(-1, 0.03), st.sampled_from([math.nan, math.inf, 0.0])),
+       fs=st.one_of(st.floats(-1e3, 2e4), st.sampled_from([math.nan, 0.0])),
+       rpm=st.one_of(st.floats(-1e3, 1e3), st.sampled_from([math.nan, math.inf])),
+       crack=ANY_FLOAT, ecc=ANY_FLOAT, noise=ANY_FLOAT)
+def test_simulate_flags(folder, duration, fs, rpm, crack, ecc, noise):
+    out = folder / "s.npz"
+    rc, _, err = cli("simulate", f"--duration={duration}", f"--fs={fs}", f"--rpm={rpm}",
+                     f"--crack={crack}", f"--eccentricity={ecc}", f"--noise={noise}",
+                     "--out", out)
+    assert rc in (0, 2) and "Traceback" not in err, err
+
+
+@FAST
+@given(fill=ANY_FLOAT, speed=ANY_FLOAT, d=ANY_FLOAT, fs=ANY_FLOAT)
+def test_mill_flags_refused_or_sized_before_work(folder, fill, speed, d, fs):
+    # --duration 1e3: any run that got past the checks would take hours; a valid
+    # operating point is therefore stopped here by a short --settle of -1.
+    rc, _, err = cli("mill", f"--fill={fill}", f"--speed={speed}", f"--ball-diameter={d}",
+                     f"--fs={fs}", "--settle=-1", "--duration=1000", "--no-progress",
+                     "--out", folder / "f.npz")
+    assert rc == 2 and "Traceback" not in err and "invalid" in err
+
+
+@FAST
+@given(x=st.lists(st.one_of(st.floats(-1e6, 1e6), st.sampled_from([math.nan, math.inf])),
+                  min_size=0, max_size=300).map(np.array),
+       fs=ANY_FLOAT, rpm=ANY_FLOAT, teeth=st.integers(-3, 200))
+def test_indicators_api_random_arrays(x, fs, rpm, teeth):
+    try:
+        res = indicators(x, fs, rpm, teeth)
+    except ParameterError:
+        return
+    assert set(res) and all(isinstance(v, float) for v in res.values())
+
+
+@FAST
+@given(n=st.integers(6000, 8000), fs=st.floats(8e3, 2e4), rpm=st.floats(400, 3000),
+       teeth=st.integers(10, 80), seed=st.integers(0, 3))
+def test_indicators_api_valid_random_records(n, fs, rpm, teeth, seed):
+    x = np.random.default_rng(seed).standard_normal(n)
+    try:
+        res = indicators(x, fs, rpm, teeth, teeth_mate=59)
+    except ParameterError as exc:  # only a record too short / a mesh order too high for fs
+        assert exc.name in ("signal", "teeth", "teeth_mate", "band", "mesh_frequency"), exc
+        return
+    assert res["rms"] == pytest.approx(np.sqrt(np.mean(x**2)))
+    assert res["kurtosis"] > 0
+
+
+@FAST
+@given(name=st.text(min_size=0, max_size=30), suffix=st.sampled_from(["", ".npz", ".json",
+                                                                       ".PNG", "/"]))
+def test_check_output_path_random_names(folder, name, suffix):
+    try:
+        p = check_output_path(str(folder / name) + suffix, flag="--out",
+                              suffixes=(".npz",), inputs=[("FILE", folder / "good.npz")])
+    except (ParameterError, ValueError):  # ValueError: a NUL byte in the name (os refuses)
+        return
+    assert p.suffix.lower() == ".npz" and not p.is_dir()
