@@ -95,9 +95,10 @@ FLAG_OF = {"duration": "--duration", "warmup": "--warmup", "settle_time": "--set
 MAX_BALLS = 200_000
 #: largest share of the physical memory a run may be estimated to need without --force
 MAX_MEMORY_FRACTION = 0.5
-#: working memory per ball of the embedded engine, an upper estimate [B] (state, forces,
-#: double-buffered contact lists, cell grid)
-BYTES_PER_BALL = 2048
+#: working memory per ball of the embedded engine [B]: its system arrays (state, forces,
+#: double-buffered contact lists, cell grid) held 3.5 kB per ball at 8 640 balls
+#: (docs/io.md §4), rounded up
+BYTES_PER_BALL = 4096
 #: bytes per ball and snapshot (positions and velocities, 6 float64) [B]
 BYTES_PER_SNAPSHOT_BALL = 48
 
