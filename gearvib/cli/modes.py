@@ -33,9 +33,9 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.model.modes import natural_frequencies
 
     if args.count is not None:
-        check_int("count", args.count, 1, 10**6)
+        check_int("--count", args.count, 1, 10**6)
     if args.mesh_stiffness is not None:
-        check_range("mesh-stiffness", args.mesh_stiffness, 0.0, 1e13, low_inclusive=False,
+        check_range("--mesh-stiffness", args.mesh_stiffness, 0.0, 1e13, low_inclusive=False,
                     unit="N/m")
     params = section_from_config("gearbox", load_config(args.config))
     model = assemble(params)

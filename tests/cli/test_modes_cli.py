@@ -33,7 +33,7 @@ def test_modes_stiffer_mesh_never_lowers_a_frequency(capsys):
 
 def test_modes_bad_input(capsys):
     assert main(["modes", "--count", "0"]) == 2
-    assert "invalid count" in capsys.readouterr().err
+    assert "invalid --count" in capsys.readouterr().err
 
 
 def test_config_show_round_trips(tmp_path, capsys):

@@ -62,3 +62,22 @@ def test_keep_workdir_keeps_it(fake_yade, monkeypatch):
     with pytest.raises(EngineError):
         _run(monkeypatch, KILLED, keep_workdir=True)
     assert len(_leftovers(fake_yade)) == 1
+
+
+def test_interrupt_leaves_no_work_folder(fake_yade, monkeypatch):
+    """Ctrl-C while waiting for Yade: the process group is killed, the folder removed."""
+    import subprocess
+
+    real_wait = subprocess.Popen.wait
+    calls = {"n": 0}
+
+    def interrupted_wait(self, timeout=None):
+        calls["n"] += 1
+        if calls["n"] == 1:  # the runner's wait for Yade to finish
+            raise KeyboardInterrupt
+        return real_wait(self, timeout=timeout)
+
+    monkeypatch.setattr(subprocess.Popen, "wait", interrupted_wait)
+    with pytest.raises(KeyboardInterrupt):
+        _run(monkeypatch, SLEEP)
+    assert _leftovers(fake_yade) == []
