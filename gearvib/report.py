@@ -114,6 +114,8 @@ def run_report(out: str | Path, settings: ReportSettings | None = None, *,
     designs = {"paper": _design(s.design, s, "--design")}
     if s.train_design:
         designs["train"] = _design(s.train_design, s, "--train-design")
+    for d in designs.values():
+        _check_record_length(d)
     res = ReportResult(out=Path(out), settings=s)
     res.out.mkdir(parents=True, exist_ok=True)
     for step in (_datasets, _oracle, _tables, _learned, _figures, _write):
@@ -121,6 +123,22 @@ def run_report(out: str | Path, settings: ReportSettings | None = None, *,
         step(res, designs, progress, log)
         res.timings[step.__name__.strip("_")] = time.perf_counter() - t0
     return res
+
+
+def _check_record_length(design: Any) -> None:
+    """Refuse, before any work, a record too short for the oracle's envelope spectrum."""
+    from gearvib.classify.oracle import MIN_FLOOR_BINS
+
+    for c in design.cases:
+        gb = c.gearbox.gearbox
+        f_in = c.gearbox.rpm / 60.0
+        f_c = f_in if gb.defects.cracked_gear == "input" else (
+            f_in * gb.input_gear.teeth / gb.output_gear.teeth)
+        need = (MIN_FLOOR_BINS + 2) / f_c
+        if c.gearbox.duration < need:
+            raise ParameterError(f"design {design.path}: duration", c.gearbox.duration,
+                                 f"must be at least {need:.3g} s so that the envelope spectrum "
+                                 f"resolves the cracked gear's {f_c:g} Hz (docs/classify.md)")
 
 
 def _dataset_dir(res: ReportResult, design: Any) -> Path:
@@ -154,7 +172,7 @@ def _oracle(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> 
     res.oracle = runner.oracle_labels(_open(res, designs, "paper"), channel=res.settings.channel)
     if "train" in designs:
         res.train_oracle = runner.oracle_labels(_open(res, designs, "train"),
-                                                channel=res.settings.channel)
+                                         channel=res.settings.channel)
 
 
 def _tables(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
@@ -169,14 +187,15 @@ def _tables(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> 
 
 def _learned(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
     from gearvib.classify import runner
+    from gearvib.classify.transfer import transfer_labels
 
     paper = _open(res, designs, "paper")
     for kind in ("blind", "rules"):
         log(f"{kind} classifier: training on oracle labels, grouped cross-validation")
         if "train" in designs:
-            learned = runner.transfer_labels(_open(res, designs, "train"), res.train_oracle,
-                                             paper, res.oracle, kind,
-                                             channel=res.settings.channel)
+            learned = transfer_labels(_open(res, designs, "train"), res.train_oracle,
+                                      paper, res.oracle, kind,
+                                      channel=res.settings.channel)
         else:
             learned = runner.learned_labels(paper, res.oracle, kind,
                                             channel=res.settings.channel)
