@@ -22,6 +22,7 @@ Bearings sit at the shaft ends (nodes 1, 3, 6, 8). DOF of node N (1-based):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -63,7 +64,9 @@ class GearboxModel:
     contact_ratio : float
         ε [-] from the gear geometry.
     k1, k2, k_mean : float
-        One-pair, two-pair and mean mesh stiffness [N/m] (Eq. 8).
+        One-pair, two-pair and mean mesh stiffness [N/m] (Eq. 8); for a
+        tabulated model (potential energy, a user's table) the smallest and
+        largest healthy cell and the mean over a mesh period.
     rayleigh : tuple[float, float]
         (a [1/s], b [s]).
     rigid_mode : ndarray (n,)
@@ -71,6 +74,14 @@ class GearboxModel:
         (θ = 1 on the input, -R_b1/R_b2 on the output, scaled).
     params : GearboxParams
         What it was built from.
+    mesh_table : MeshTable or None
+        The healthy tabulated mesh stiffness (``"potential_energy"`` or a
+        user's table), ``None`` for the square wave.
+    user_mesh : bool
+        True when the table came from the user (``mesh_stiffness=``).
+    mesh_load : float or None
+        Mesh force [N] of the loaded (tip-relieved) stiffness; ``None``: the
+        configured resistive torque's.
     """
 
     mass: np.ndarray
@@ -93,6 +104,9 @@ class GearboxModel:
     rayleigh: tuple[float, float]
     rigid_mode: np.ndarray
     params: GearboxParams
+    mesh_table: Any = None
+    user_mesh: bool = False
+    mesh_load: float | None = None
 
     @property
     def n_dof(self) -> int:
@@ -148,8 +162,38 @@ def gear_radii(params: GearboxParams) -> tuple[float, float]:
     return base_radius(m.module, zi, alpha), base_radius(m.module, zo, alpha)
 
 
-def assemble(params: GearboxParams | None = None) -> GearboxModel:
-    """Assemble M, K̄, C and σ of the gearbox from its parameters (Eq. 18)."""
+def mesh_levels(params: GearboxParams, mesh_stiffness: Any = None,
+                mesh_load: float | None = None) -> tuple[Any, float, float, float, float]:
+    """(table, ε, k1, k2, k_mean) of the mesh-stiffness model of ``params`` [-, N/m].
+
+    ``mesh_stiffness``: a user's k(θ) (see :func:`gearvib.model.registry.as_tabulated`),
+    which replaces the configured model.
+    """
+    from gearvib.model.registry import as_tabulated, pe_table
+
+    mp = params.mesh
+    alpha = np.deg2rad(mp.pressure_angle_deg)
+    eps = contact_ratio(mp.module, params.input_gear.teeth, params.output_gear.teeth, alpha,
+                        mp.addendum_coefficient)
+    user = as_tabulated(mesh_stiffness, params.input_gear.teeth, mp.table_points)
+    if user is not None:
+        tab = user.table(eps)
+    elif mp.stiffness_model == "potential_energy":
+        tab = pe_table(params, 0.0, mesh_load)
+    else:
+        k1, k2 = stiffness_levels(mp.mean_stiffness, mp.stiffness_ratio, eps)
+        return None, eps, k1, k2, mp.mean_stiffness
+    return tab, eps, float(tab.healthy.min()), float(tab.healthy.max()), tab.k_mean
+
+
+def assemble(params: GearboxParams | None = None, mesh_stiffness: Any = None,
+             mesh_load: float | None = None) -> GearboxModel:
+    """Assemble M, K̄, C and σ of the gearbox from its parameters (Eq. 18).
+
+    ``mesh_stiffness``: optional user k(θ) of the input gear (a function or
+    an (angle, k) table, :func:`gearvib.model.registry.as_tabulated`);
+    ``mesh_load`` [N]: the mesh force of a tip-relieved (loaded) stiffness.
+    """
     p = GearboxParams() if params is None else params
     Mi, Ki, zi = shaft_matrices(p.input_shaft)
     Mo, Ko, zo = shaft_matrices(p.output_shaft)
@@ -198,15 +242,13 @@ def assemble(params: GearboxParams | None = None) -> GearboxModel:
     mp = p.mesh
     alpha = np.deg2rad(mp.pressure_angle_deg)
     rb1, rb2 = gear_radii(p)
-    eps = contact_ratio(mp.module, p.input_gear.teeth, p.output_gear.teeth, alpha,
-                        mp.addendum_coefficient)
-    k1, k2 = stiffness_levels(mp.mean_stiffness, mp.stiffness_ratio, eps)
+    table, eps, k1, k2, k_mean = mesh_levels(p, mesh_stiffness, mesh_load)
     s6 = geometric_vector(rb1, rb2, alpha, mp.configuration, np.deg2rad(mp.helix_angle_deg),
                           np.deg2rad(mp.centre_line_angle_deg))
     sigma = np.zeros(n)
     gi = np.r_[3 * (pinion - 1): 3 * pinion, 3 * (wheel - 1): 3 * wheel]
     sigma[gi] = s6
-    K += mp.mean_stiffness * np.outer(sigma, sigma)
+    K += k_mean * np.outer(sigma, sigma)
 
     a, b = rayleigh_coefficients(p.damping.ratio, p.damping.frequency_low,
                                  p.damping.frequency_high)
@@ -224,5 +266,6 @@ def assemble(params: GearboxParams | None = None) -> GearboxModel:
         node_z=node_z, node_shaft=shaft, pinion_node=pinion, wheel_node=wheel,
         motor_node=motor_node, mill_node=mill_node, bearing_nodes=bearings,
         base_radius_in=rb1, base_radius_out=rb2, contact_ratio=eps, k1=k1, k2=k2,
-        k_mean=mp.mean_stiffness, rayleigh=(a, b), rigid_mode=rigid, params=p,
+        k_mean=k_mean, rayleigh=(a, b), rigid_mode=rigid, params=p, mesh_table=table,
+        user_mesh=mesh_stiffness is not None, mesh_load=mesh_load,
     )

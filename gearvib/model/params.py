@@ -135,16 +135,44 @@ class MeshParams:
     addendum_coefficient : float
         Addendum h_a* (addendum = h_a*·m) [-] (choice: 1, standard full-depth
         teeth); used for the contact ratio ε.
+    stiffness_model : str
+        Mesh-stiffness model, a name of
+        :data:`gearvib.model.registry.MESH_STIFFNESS_MODELS`:
+        ``"potential_energy"`` (default: from the tooth geometry, Hertzian +
+        bending + shear + axial + fillet foundation, pairs summed over the
+        mesh cycle) or ``"square"`` (Eq. 8: K1/K2 around k_m).
     mean_stiffness : float
-        Mean mesh stiffness k_m [N/m] (paper Table 3: 1.5e8).
+        Mean mesh stiffness k_m of the ``"square"`` model [N/m] (paper
+        Table 3: 1.5e8). The potential-energy model computes its own mean
+        (1.5e8 N/m with the default face width, by the choice of that width).
     stiffness_ratio : float
         K2/K1, two-pair over one-pair mesh stiffness of the square wave
         (Eq. 8) [-] (choice: 1.5; the paper gives only k_m). 1 gives a
         constant mesh stiffness.
     stiffness_harmonics : int
-        0: the exact square wave of Eq. 8; N > 0: its Fourier series
-        truncated after N harmonics of the mesh frequency (see docs/model.md
-        for why the default keeps only the first) [-].
+        ``"square"`` model only. 0: the exact square wave of Eq. 8; N > 0: its
+        Fourier series truncated after N harmonics of the mesh frequency [-].
+    face_width : float
+        Face width L of both gears [m] (choice: 8.66 mm, the width for which
+        the potential-energy mean stiffness is the paper's k_m = 1.5e8 N/m;
+        the paper gives none).
+    bore_diameter : float
+        Bore of both gear bodies [m] (choice: the shaft diameter 36 mm;
+        Sainsot's fillet-foundation term depends on root radius / bore radius).
+    dedendum_coefficient : float
+        Dedendum h_f* (root at r - h_f*·m) [-] (choice: 1.25, ISO 53).
+    young_modulus, poisson_ratio : float
+        Material of the gears, E [Pa] and ν [-] (choice: steel, as the shafts).
+    table_points : int
+        Cells per mesh period of the tabulated potential-energy stiffness [-].
+    tip_relief : float
+        Linear tip relief C_a of both gears along the line of action [m]
+        (choice: 0, unmodified involutes as the paper's gears). With C_a > 0
+        the stiffness is the loaded (secant) one, F/δ, at the run's mesh
+        force F = |C_R|/R_b2.
+    tip_relief_length : float
+        Share of the double-contact zone (ε - 1 base pitches) the relief
+        covers from each tip [-] (1 = "long" relief).
     radius_convention : str
         ``"base"``: base radius R_b = m·Z·cos α / 2 (geometry, default);
         ``"paper_table3"``: R_b = the Table 3 value, which equals the pitch
@@ -164,9 +192,18 @@ class MeshParams:
     pressure_angle_deg: float = 20.0  # deg
     helix_angle_deg: float = 0.0  # deg
     addendum_coefficient: float = 1.0  # -
+    stiffness_model: str = "potential_energy"
     mean_stiffness: float = 1.5e8  # N/m
     stiffness_ratio: float = 1.5  # -
     stiffness_harmonics: int = 1  # -
+    face_width: float = 8.66e-3  # m
+    bore_diameter: float = 0.036  # m
+    dedendum_coefficient: float = 1.25  # -
+    young_modulus: float = 2.0e11  # Pa
+    poisson_ratio: float = 0.3  # -
+    table_points: int = 256  # -
+    tip_relief: float = 0.0  # m
+    tip_relief_length: float = 1.0  # -
     radius_convention: str = "base"
     configuration: int = 2
     centre_line_angle_deg: float = 0.0  # deg
@@ -181,6 +218,20 @@ class MeshParams:
         _pos("gearbox.mesh.mean_stiffness", self.mean_stiffness, "N/m", 1e13)
         check_range("gearbox.mesh.stiffness_ratio", self.stiffness_ratio, 1.0, 10.0)
         check_int("gearbox.mesh.stiffness_harmonics", self.stiffness_harmonics, 0, 1000)
+        from gearvib.model.registry import MESH_STIFFNESS_MODELS
+
+        check_choice("gearbox.mesh.stiffness_model", self.stiffness_model, MESH_STIFFNESS_MODELS)
+        check_range("face-width", self.face_width, 0.0, 1.0, low_inclusive=False, unit="m")
+        check_range("bore", self.bore_diameter, 0.0, 10.0, low_inclusive=False, unit="m")
+        check_range("gearbox.mesh.dedendum_coefficient", self.dedendum_coefficient, 0.0, 2.0,
+                    low_inclusive=False)
+        _pos("gearbox.mesh.young_modulus", self.young_modulus, "Pa")
+        check_range("gearbox.mesh.poisson_ratio", self.poisson_ratio, 0.0, 0.5,
+                    high_inclusive=False)
+        check_int("gearbox.mesh.table_points", self.table_points, 16, 65536)
+        check_range("tip-relief", self.tip_relief, 0.0, 0.5 * self.module, unit="m")
+        check_range("gearbox.mesh.tip_relief_length", self.tip_relief_length, 0.0, 1.0,
+                    low_inclusive=False)
         check_choice("gearbox.mesh.radius_convention", self.radius_convention,
                      ("base", "paper_table3"))
         check_int("gearbox.mesh.configuration", self.configuration, 1, 2)
@@ -266,11 +317,18 @@ class DefectParams:
     cracked_gear : str
         ``"input"`` (66-tooth gear, default) or ``"output"``.
     crack_model : str
-        ``"pulse"``: rectangular pulse of depth δ lasting one mesh period per
-        revolution of the cracked gear (the exact function whose Fourier
-        series Eq. 9 is); ``"fourier"``: that series truncated to
-        ``fourier_terms`` harmonics; ``"paper_eq9"``: Eq. 9 literally (no
-        factor 2 on the harmonics; see docs/model.md).
+        A name of :data:`gearvib.model.registry.CRACK_MODELS`.
+        ``"geometric"`` (default): a root crack of depth q at ``crack_angle_deg``
+        weakening bending and shear of one tooth over its whole engagement
+        (potential-energy mesh model only); ``"pulse"``: rectangular pulse of
+        depth δ lasting one mesh period per revolution of the cracked gear
+        (the exact function whose Fourier series Eq. 9 is); ``"fourier"``:
+        that series truncated to ``fourier_terms`` harmonics;
+        ``"paper_eq9"``: Eq. 9 literally (no factor 2 on the harmonics; see
+        docs/model.md).
+    crack_angle_deg : float
+        Angle ν of the geometric crack to the tooth centre line [deg], in
+        (0, 90) (choice: 45, as Wu, Zuo & Parey 2008).
     fourier_terms : int
         Harmonics n = 1..N kept in the Fourier series [-].
     crack_phase : float
@@ -284,7 +342,8 @@ class DefectParams:
     """
 
     cracked_gear: str = "input"
-    crack_model: str = "pulse"
+    crack_model: str = "geometric"
+    crack_angle_deg: float = 45.0  # deg
     fourier_terms: int = 132
     crack_phase: float = 0.0
     eccentric_gear: str = "input"
@@ -292,8 +351,11 @@ class DefectParams:
 
     def __post_init__(self) -> None:
         check_choice("gearbox.defects.cracked_gear", self.cracked_gear, ("input", "output"))
-        check_choice("gearbox.defects.crack_model", self.crack_model,
-                     ("pulse", "fourier", "paper_eq9"))
+        from gearvib.model.registry import CRACK_MODELS
+
+        check_choice("gearbox.defects.crack_model", self.crack_model, CRACK_MODELS)
+        check_range("crack-angle", self.crack_angle_deg, 0.0, 90.0, low_inclusive=False,
+                    high_inclusive=False, unit="deg")
         check_int("gearbox.defects.fourier_terms", self.fourier_terms, 1, 100000)
         check_range("gearbox.defects.crack_phase", self.crack_phase, 0.0, 1.0, high_inclusive=False)
         check_choice("gearbox.defects.eccentric_gear", self.eccentric_gear, ("input", "output"))
@@ -471,6 +533,7 @@ class GearboxParams:
             output_shaft=OutputShaftParams(model="paper_appendix_b"),
             input_gear=InputGearParams(teeth=66, mass=1.8, inertia=0.007),
             output_gear=OutputGearParams(teeth=59, mass=2.5, inertia=0.0014),
-            mesh=MeshParams(radius_convention="paper_table3", stiffness_harmonics=0),
+            mesh=MeshParams(radius_convention="paper_table3", stiffness_model="square",
+                            stiffness_harmonics=0),
             defects=DefectParams(crack_model="paper_eq9"),
         )

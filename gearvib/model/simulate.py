@@ -19,14 +19,14 @@ import numpy as np
 from gearvib.errors import ParameterError, check_int, check_range
 from gearvib.io import MillForces, provenance
 from gearvib.model.assembly import GearboxModel, assemble
-from gearvib.model.defects import crack_degradation_average, eccentricity_error
+from gearvib.model.defects import eccentricity_error
 from gearvib.model.loads import (
     elastic_projection,
     load_matrix,
     mill_series,
     motor_torque,
 )
-from gearvib.model.mesh import mesh_frequency, mesh_stiffness_average
+from gearvib.model.mesh import mesh_frequency
 from gearvib.model.newmark import NewmarkResult, newmark
 from gearvib.model.params import GearboxParams
 from gearvib.model.response import GearboxResponse
@@ -43,32 +43,69 @@ def rotation_frequencies(model: GearboxModel, rpm: float) -> tuple[float, float]
     return f_in, f_in * model.gear_ratio
 
 
+def resolve_crack(params: GearboxParams, crack: float = 0.0,
+                  crack_depth: float | None = None,
+                  load: float | None = None) -> tuple[float, float]:
+    """(δ [-], q [m]) of a run from ``crack`` = δ or ``crack_depth`` = q [m].
+
+    The two are mapped into each other through the potential-energy tooth
+    model (:func:`gearvib.model.registry.crack_depth_from_severity`): δ is the
+    largest relative drop of the mesh stiffness a crack of depth q causes.
+    For the Eqs. 9-10 crack models only δ is used (q is reported when the
+    geometry gives it; ``--crack-depth`` is turned into its δ). ``load``: mesh
+    force [N] of a tip-relieved stiffness.
+    """
+    from gearvib.model.registry import crack_depth_from_severity, severity_from_crack_depth
+
+    if crack_depth is not None:
+        if crack != 0.0:
+            raise ParameterError("crack-depth", crack_depth,
+                                 "give either --crack (δ) or --crack-depth (q), not both")
+        q = float(crack_depth)
+        delta = severity_from_crack_depth(params, q, load)
+        if not delta < 1.0:
+            raise ParameterError("crack-depth", crack_depth, "gives a drop >= 100 %")
+        return delta, float(q)
+    if crack == 0.0:
+        return 0.0, 0.0
+    if params.defects.crack_model == "geometric":
+        return crack, crack_depth_from_severity(params, crack, load)
+    return crack, float("nan")
+
+
 def mesh_stiffness_series(
     model: GearboxModel,
     t: np.ndarray,
     rpm: float,
     crack: float = 0.0,
     window: float = 0.0,
+    crack_depth: float | None = None,
 ) -> np.ndarray:
-    """k(t) = K(t) (1 - D(t)) [N/m] (Eqs. 8-10), averaged over a window [s].
+    """k(t) [N/m] of the configured mesh and crack models, averaged over a window [s].
 
-    Each value is k̄ (1 - D̄) with k̄, D̄ the exact means of the mesh stiffness
-    and of the crack degradation over [t - w/2, t + w/2] (w = the solver
-    step): a jump inside a step then counts in proportion to the time it acts
-    instead of being snapped to a step boundary. The product of the means
-    equals the mean of the product except in a step where both jump.
+    The mesh model (``mesh.stiffness_model`` or the model's user table) and
+    the crack model (``defects.crack_model``) are looked up in
+    :mod:`gearvib.model.registry`. Each value is the exact mean over
+    [t - w/2, t + w/2] (w = the solver step) of the tabulated / square-wave
+    stiffness: a jump inside a step counts in proportion to the time it acts
+    instead of being snapped to a step boundary. For the Eqs. 9-10 models
+    k = k̄ (1 - D̄), which equals the mean of the product except in a step
+    where both jump. ``crack`` is δ; ``crack_depth`` [m] may replace it.
     """
+    from gearvib.model.registry import CRACK_MODELS, MESH_STIFFNESS_MODELS, CrackContext
+
     p = model.params
     f_in, f_out = rotation_frequencies(model, rpm)
     fm = mesh_frequency(p.input_gear.teeth, f_in)
     d = p.defects
     f_c, z_c = (f_in, p.input_gear.teeth) if d.cracked_gear == "input" else (
         f_out, p.output_gear.teeth)
-    k = mesh_stiffness_average(t, window, fm, model.contact_ratio, model.k1, model.k2,
-                               harmonics=p.mesh.stiffness_harmonics)
-    if crack > 0.0:
-        k = k * (1.0 - crack_degradation_average(t, window, crack, f_c, z_c, d.crack_model,
-                                                 d.fourier_terms, d.crack_phase))
+    name = "potential_energy" if model.mesh_table is not None else "square"
+    k = MESH_STIFFNESS_MODELS[name].function(model, t, window, fm)
+    delta, depth = resolve_crack(p, crack, crack_depth, model.mesh_load)
+    if delta > 0.0:
+        ctx = CrackContext(delta, depth, f_c, z_c, d.crack_phase)
+        k = CRACK_MODELS[d.crack_model].function(model, t, window, k, ctx)
     return k
 
 
@@ -153,8 +190,17 @@ def prepare(
     crack: float = 0.0,
     eccentricity: float = 1e-6,
     mill_forces: MillForces | None = None,
+    crack_depth: float | None = None,
+    mesh_stiffness: Any = None,
 ) -> GearboxProblem:
-    """Validate the inputs and build the Newmark problem of :func:`simulate`."""
+    """Validate the inputs and build the Newmark problem of :func:`simulate`.
+
+    ``crack_depth`` [m] replaces ``crack`` (δ) by the geometric depth;
+    ``mesh_stiffness`` is a user's k(θ) of the input gear (function or
+    (angle, k) table) replacing the configured mesh model.
+    """
+    from gearvib.model.registry import check_waveforms
+
     p = GearboxParams() if params is None else params
     if not isinstance(p, GearboxParams):
         raise ParameterError("params", type(p).__name__, "must be a GearboxParams")
@@ -162,8 +208,17 @@ def prepare(
         raise ParameterError("mill_forces", type(mill_forces).__name__, "must be a MillForces")
     rpm, duration, fs, crack, eccentricity, _, _ = _validate(
         rpm, duration, fs, crack, eccentricity, 0.0, 0, p)
+    if crack_depth is not None:
+        crack_depth = check_range("crack-depth", crack_depth, 0.0, 1.0, unit="m")
+    resistive = -p.loads.resistive_torque
+    if mill_forces is not None and p.loads.mill_torque in ("mean", "full"):
+        resistive = float(np.mean(mill_forces.torque))
+    alpha = math.radians(p.mesh.pressure_angle_deg)
+    mesh_load = abs(resistive) / (p.mesh.module * p.output_gear.teeth * math.cos(alpha) / 2.0)
+    delta, depth = resolve_crack(p, crack, crack_depth, mesh_load)
+    check_waveforms(p, user_table=mesh_stiffness is not None, crack=delta > 0.0)
     sp = p.solver
-    model = assemble(p)
+    model = assemble(p, mesh_stiffness, mesh_load)
     f_in, f_out = rotation_frequencies(model, rpm)
     fm = mesh_frequency(p.input_gear.teeth, f_in)
 
@@ -177,8 +232,8 @@ def prepare(
     if mill_forces is not None:  # fail on a too-short record before any work
         mill_series(mill_forces, t[-1:], p.loads.mill_policy)
 
-    k_t = mesh_stiffness_series(model, t, rpm, crack, dt)
-    k_0 = float(mesh_stiffness_series(model, np.array([t0]), rpm, crack, dt)[0])
+    k_t = mesh_stiffness_series(model, t, rpm, delta, dt)
+    k_0 = float(mesh_stiffness_series(model, np.array([t0]), rpm, delta, dt)[0])
     f_e = f_in if p.defects.eccentric_gear == "input" else f_out
     ph_e = np.deg2rad(p.defects.eccentricity_phase_deg)
 
@@ -188,16 +243,12 @@ def prepare(
     # torques and mill forces
     loads = np.zeros((nsteps, 5))
     load0 = np.zeros(5)
-    resistive = -p.loads.resistive_torque
     if mill_forces is not None:
         fx, fy, tq = mill_series(mill_forces, t, p.loads.mill_policy)
         fx0, fy0, tq0 = mill_series(mill_forces, np.array([t0]), p.loads.mill_policy)
         loads[:, 2], loads[:, 3] = fx, fy
         load0[2], load0[3] = fx0[0], fy0[0]
-        if p.loads.mill_torque == "mean":
-            resistive = float(np.mean(mill_forces.torque))
-        elif p.loads.mill_torque == "full":
-            resistive = float(np.mean(mill_forces.torque))
+        if p.loads.mill_torque == "full":
             loads[:, 1] = tq - resistive
             load0[1] = tq0[0] - resistive
     c_m = motor_torque(model, resistive)
@@ -229,6 +280,12 @@ def prepare(
         "base_radius_output_m": model.base_radius_out,
         "mesh_stiffness_k1_n_m": model.k1,
         "mesh_stiffness_k2_n_m": model.k2,
+        "mesh_stiffness_mean_n_m": model.k_mean,
+        "stiffness_model": "table" if model.user_mesh else p.mesh.stiffness_model,
+        "crack_model": p.defects.crack_model,
+        "crack_severity": delta,
+        "crack_depth_m": depth,
+        "mesh_force_n": mesh_load,
         "motor_torque_n_m": c_m,
         "resistive_torque_n_m": resistive,
         "pinion_node": model.pinion_node,
@@ -265,6 +322,8 @@ def simulate(
     noise_std: float = 0.0,
     seed: int = 0,
     progress: bool = False,
+    crack_depth: float | None = None,
+    mesh_stiffness: Any = None,
 ) -> GearboxResponse:
     """Simulate the gearbox (Eq. 18) and return displacements and accelerations.
 
@@ -281,7 +340,10 @@ def simulate(
         smallest integer giving a step <= ``solver.max_step``.
         Must exceed 2 x ``solver.mesh_harmonics`` x Gmf.
     crack : float
-        Tooth-crack severity δ in [0, 1) (Eqs. 9-10) on ``defects.cracked_gear``.
+        Tooth-crack severity δ in [0, 1) on ``defects.cracked_gear``: the
+        largest relative drop of the mesh stiffness (paper Eqs. 9-10). With the
+        default geometric crack model it is turned into the root-crack depth
+        that causes this drop.
     eccentricity : float
         Eccentricity of ``defects.eccentric_gear`` [m] (§4.2: 1 µm).
     mill_forces : MillForces, optional
@@ -294,6 +356,12 @@ def simulate(
         Seed of the noise generator.
     progress : bool
         Show a progress bar on stderr.
+    crack_depth : float, optional
+        Root-crack depth q [m] instead of ``crack`` (geometric model; for the
+        Eqs. 9-10 models the δ it causes).
+    mesh_stiffness : callable or (angle, k), optional
+        A user's healthy k(θ) [N/m] of the input gear's angle θ [rad] over a
+        revolution, replacing ``mesh.stiffness_model``.
     """
     p = GearboxParams() if params is None else params
     if not isinstance(p, GearboxParams):
@@ -301,7 +369,8 @@ def simulate(
     rpm, duration, fs, crack, eccentricity, noise_std, seed = _validate(
         rpm, duration, fs, crack, eccentricity, noise_std, seed, p)
     prob = prepare(p, rpm=rpm, duration=duration, fs=fs, crack=crack,
-                   eccentricity=eccentricity, mill_forces=mill_forces)
+                   eccentricity=eccentricity, mill_forces=mill_forces, crack_depth=crack_depth,
+                   mesh_stiffness=mesh_stiffness)
     model, sub, n_settle, n_out = prob.model, prob.substeps, prob.n_settle, prob.n_out
     nsteps = prob.loads.shape[0]
     bar = None
@@ -338,7 +407,9 @@ def simulate(
     info = dict(prob.info)
     info["wall_time_s"] = wall
     info["steps_per_s"] = nsteps / wall if wall > 0 else float("inf")
-    run = {"rpm": rpm, "duration": duration, "fs": fs, "crack": crack,
+    run = {"rpm": rpm, "duration": duration, "fs": fs, "crack": prob.info["crack_severity"],
+           "crack_depth_m": prob.info["crack_depth_m"],
+           "user_mesh_stiffness": mesh_stiffness is not None,
            "eccentricity": eccentricity, "noise_std": noise_std,
            "mill_forces": None if mill_forces is None else mill_forces.meta}
     meta = provenance({"gearbox": p, "run": run}, seed)

@@ -62,7 +62,7 @@ def test_total_mass_and_inertia_conserved(model):
 
 
 def test_without_mesh_two_rigid_rotations():
-    m = assemble(GearboxParams(mesh=MeshParams(mean_stiffness=1e-3)))
+    m = assemble(GearboxParams(mesh=MeshParams(stiffness_model="square", mean_stiffness=1e-3)))
     f = natural_frequencies(model=m).frequencies
     assert np.sum(f < 1.0) == 2  # each shaft spins freely
 

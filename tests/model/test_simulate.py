@@ -36,7 +36,7 @@ def test_static_mesh_deflection_equals_torque_over_rb_k():
     rigid = ShaftParams(young_modulus=2e15)
     p = GearboxParams(input_shaft=rigid, output_shaft=rigid,
                       bearing=BearingParams(stiffness=1e13),
-                      mesh=MeshParams(stiffness_ratio=1.0),
+                      mesh=MeshParams(stiffness_model="square", stiffness_ratio=1.0),
                       loads=LoadParams(resistive_torque=80.0))
     r = simulate(p, duration=0.05, fs=FS, eccentricity=0.0)
     model = assemble(p)
@@ -46,8 +46,13 @@ def test_static_mesh_deflection_equals_torque_over_rb_k():
     np.testing.assert_allclose(sigma_static, T_in / (model.base_radius_in * 1.5e8), rtol=1e-6)
 
 
+#: the one-harmonic square wave (the default before issue 9) with its consistent crack
+SQUARE1 = GearboxParams(mesh=MeshParams(stiffness_model="square", stiffness_harmonics=1))
+
+
 def test_healthy_mesh_line_dominates_and_harmonics_present():
-    r = simulate(duration=T_WIN, fs=FS, eccentricity=0.0)
+    """One-harmonic square wave: Gmf carries the largest line (docs/model.md item 13)."""
+    r = simulate(SQUARE1, duration=T_WIN, fs=FS, eccentricity=0.0)
     x = r.channel("node4_y")
     a, f, A = _amp(x, FS, [GMF, 2 * GMF, 3 * GMF])
     band = (f > 100) & (f < 5000)
@@ -56,6 +61,27 @@ def test_healthy_mesh_line_dominates_and_harmonics_present():
     assert np.all(a[1:] > 100 * floor)  # harmonics present
     # a healthy gear is periodic in the mesh period: every line sits on k·Gmf
     strong = band & (A > 1e-4 * A[band].max())
+    np.testing.assert_allclose(np.mod(f[strong] / GMF + 0.5, 1.0) - 0.5, 0.0, atol=1e-9)
+
+
+def test_potential_energy_mesh_lines_sit_on_gmf_harmonics():
+    """Default (PE) mesh: periodic in the mesh period, its jumps excite the mesh mode.
+
+    The largest line of node4_y in 100 Hz-5 kHz is one of the two Gmf harmonics
+    next to the mesh-dominated torsional mode (computed here from the modes).
+    """
+    from gearvib.model import natural_frequencies
+
+    modes = natural_frequencies()
+    share = np.array([e["mesh"] for e in modes.energy])
+    f_mode = modes.frequencies[np.argmax(share)]
+    x = _antialiased(simulate(duration=T_WIN, fs=5 * FS, eccentricity=0.0), "node4_y")
+    a, f, A = _amp(x, FS, GMF * np.arange(1, 10))
+    assert np.argmax(a) + 1 in (int(f_mode // GMF), int(f_mode // GMF) + 1)
+    band = (f > 100) & (f < 5000)
+    # the solver's own steps (10 µs) still fold the jumps' content beyond 50 kHz:
+    # off-harmonic lines stay below 1 % of the largest
+    strong = band & (A > 1e-2 * A[band].max())
     np.testing.assert_allclose(np.mod(f[strong] / GMF + 0.5, 1.0) - 0.5, 0.0, atol=1e-9)
 
 
@@ -72,15 +98,24 @@ def test_crack_impulses_repeat_at_rotation_period(crack_runs):
     np.testing.assert_allclose(np.diff(peaks) / FS, 1 / F_ROT, atol=2 / FS)
 
 
-def test_crack_envelope_spectrum_grows_with_severity(crack_runs):
+def _antialiased(resp, channel):
+    """``channel`` of a run at 5 FS, FIR-decimated to FS: the exact PE mesh's jumps
+    put content above FS/2, which point sampling at FS would fold onto multiples of
+    gcd(Gmf, FS) = 50 Hz (a measurement chain filters it before sampling)."""
+    from scipy.signal import decimate
+
+    return decimate(resp.channel(channel), 5, ftype="fir", zero_phase=True)
+
+
+def test_crack_envelope_spectrum_grows_with_severity():
     lines = []
     for d in (0.0, 0.15, 0.30, 0.45):
-        x = crack_runs[d].channel("node4_y")
+        x = _antialiased(simulate(duration=T_WIN, fs=5 * FS, crack=d), "node4_y")
         env = np.abs(hilbert(x - x.mean()))
         a, f, A = _amp(env, FS, [F_ROT, 2 * F_ROT, 3 * F_ROT])
-        if d > 0:
+        if d > 0:  # an impulse train once per revolution: a flat comb on k f_rot
             low = (f > 2) & (f < 100)
-            assert f[low][np.argmax(A[low])] == pytest.approx(F_ROT)  # peaks at f_rot
+            assert a[0] > 0.5 * A[low].max() and a[0] > 20 * np.median(A[low])
         lines.append(a)
     lines = np.array(lines)
     assert np.all(np.diff(lines, axis=0) > 0)  # monotonic in δ, at f_rot and harmonics
@@ -191,7 +226,7 @@ def test_exact_square_wave_peaks_at_the_harmonic_nearest_the_mesh_mode():
     amplifies the Gmf harmonic closest to it, which then carries the largest line."""
     from gearvib.model import natural_frequencies
 
-    p = GearboxParams(mesh=MeshParams(stiffness_harmonics=0))
+    p = GearboxParams(mesh=MeshParams(stiffness_model="square", stiffness_harmonics=0))
     modes = natural_frequencies(p)
     mesh_share = np.array([e["mesh"] for e in modes.energy])
     f_mesh_mode = modes.frequencies[np.argmax(mesh_share)]
@@ -209,7 +244,10 @@ def test_plots(crack_runs):
     ax = r.plot("node4_y", kind="spectrum")
     f, amp = ax.lines[0].get_data()
     band = (f > 100) & (f < 5000)
-    assert f[band][np.argmax(amp[band])] == pytest.approx(GMF, abs=1.0)
+    _, fa, A = _amp(r.channel("node4_y"), FS, [GMF])  # the data's own largest line
+    band_a = (fa > 100) & (fa < 5000)
+    assert f[band][np.argmax(amp[band])] == pytest.approx(fa[band_a][np.argmax(A[band_a])],
+                                                          abs=1.0)
     ax = r.plot("node4_y", kind="time")
     assert ax.lines[0].get_xydata().shape == (r.time.size, 2)
     ax = natural_frequencies().plot(20)

@@ -1,0 +1,557 @@
+"""Time-varying mesh stiffness of a spur pair from its tooth geometry (potential-energy method).
+
+Each tooth is a non-uniform cantilever along its centre line, loaded at the
+contact point by the normal force F along the line of action. Its strain
+energy gives, per tooth, the bending, shear and axial-compressive
+compliances (Yang & Lin 1987, doi:10.1115/1.3258790; Tian 2004, MSc thesis,
+University of Alberta; Wu, Zuo & Parey 2008, doi:10.1016/j.jsv.2008.03.038)
+
+    1/k_b = ∫ [(x_c - x) cos α₁ - h_c sin α₁]² / (E I_x) dx
+    1/k_s = ∫ 1.2 cos² α₁ / (G A_x) dx
+    1/k_a = ∫ sin² α₁ / (E A_x) dx ,        I_x = (2h_x)³ L / 12,  A_x = 2 h_x L
+
+from the root section x_f to the contact section x_c (x along the centre
+line from the gear centre, h_x the half thickness, α₁ the angle of the
+force to the normal of the centre line: tan α_c = α₁ + α₂ with α_c the
+pressure angle at the contact radius and α₂ = π/(2Z) + inv α₀ the half
+tooth angle on the base circle). The pair adds the Hertzian compliance
+1/k_h = 4(1 - ν²)/(π E L) (Yang & Sun 1985, doi:10.1115/1.3258672) and, per
+gear, the fillet-foundation compliance of Sainsot, Velex & Duverger (2004,
+doi:10.1115/1.1758252)
+
+    1/k_f = cos² α₁/(E L) [L* (u_f/S_f)² + M* (u_f/S_f) + P* (1 + Q* tan² α₁)]
+
+with u_f the distance from the root circle to where the force line crosses
+the centre line, S_f = 2 r_f θ_f the tooth thickness on the root circle and
+L*, M*, P*, Q* their polynomial fits in h_f = r_f/r_int and θ_f.
+
+**Root above the base circle.** Both gears here have Z > 41, so the root
+circle r_f = r - 1.25 m lies above the base circle r_b: the beam is
+involute over its whole length, from r_f up (the radial line below r_b that
+the classic formulas assume does not exist). The profile is integrated
+numerically in the involute's radius, so both cases (r_f above or below r_b)
+are one code path: below r_b the flank is the radial line at ±α₂.
+
+**Root crack** (Tian 2004; Wu, Zuo & Parey 2008; Chaari, Fakhfakh & Haddar
+2009, doi:10.1016/j.euromechsol.2008.10.001): a straight crack of depth q at
+angle ν to the centre line starts at the root of the loaded flank; its tip
+lies at h_q = h_f - q sin ν from the centre line, at the section
+x_q = x_f + q cos ν. The material of the cracked side beyond the crack carries
+no stress: a section keeps the half thickness min(h_x, e(x)) on that side,
+I_x = (h_x + min(h_x, e))³ L/12, A_x = (h_x + min(h_x, e)) L in the bending and
+shear terms. Tian's edge is e = h_q over the whole tooth; for a crack past
+the centre line (h_q < 0, Mohammed, Rantatalo & Aidanpää 2013,
+doi:10.1016/j.engfailanal.2013.02.011) that leaves no ligament at all near the
+tip, so beyond the crack tip we let the edge rise at 45° (the load spreads
+around the tip): e = h_q + max(x - x_q, 0) (:func:`crack_boundary`). For the
+shallow cracks of Tian's range this differs from his model only near the tip.
+Depths are limited to a thinnest ligament of 10 % of the root thickness
+(:func:`max_crack_depth`). The Hertzian, axial and fillet terms are not
+changed.
+
+Everything is in SI units (m, N, Pa, rad); stiffnesses in N/m.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearvib.errors import ParameterError
+
+#: Sainsot et al. (2004) Table: X* = A/θ_f² + B h_f² + C h_f/θ_f + D/θ_f + E h_f + F
+SAINSOT_COEFFICIENTS = {
+    "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
+    "M": (60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086),
+    "P": (-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236),
+    "Q": (-6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904),
+}
+#: Gauss-Legendre nodes along the tooth for one compliance integral
+_GAUSS = 48
+#: thinnest ligament a crack may leave, as a share of the root thickness 2 h_f [-]
+LIGAMENT_MIN = 0.1
+
+
+def involute(angle: np.ndarray | float) -> np.ndarray | float:
+    """inv α = tan α - α [rad] (``angle`` in rad)."""
+    return np.tan(angle) - angle
+
+
+@dataclass(frozen=True)
+class ToothGeometry:
+    """Standard spur tooth (rack with h_a* = ``addendum``, root h_f* = ``dedendum``).
+
+    Attributes
+    ----------
+    module : float
+        Module m [m].
+    teeth : int
+        Number of teeth Z [-].
+    pressure_angle : float
+        α₀ [rad].
+    addendum, dedendum : float
+        h_a*, h_f* [-] (1 and 1.25: ISO 53 profile A).
+    bore_radius : float
+        Inner radius of the gear body r_int [m] (Sainsot's foundation).
+    """
+
+    module: float
+    teeth: int
+    pressure_angle: float
+    addendum: float = 1.0
+    dedendum: float = 1.25
+    bore_radius: float = 0.018
+
+    @property
+    def pitch_radius(self) -> float:
+        """r = m Z / 2 [m]."""
+        return self.module * self.teeth / 2.0
+
+    @property
+    def base_radius(self) -> float:
+        """r_b = r cos α₀ [m]."""
+        return self.pitch_radius * math.cos(self.pressure_angle)
+
+    @property
+    def tip_radius(self) -> float:
+        """r_a = r + h_a* m [m]."""
+        return self.pitch_radius + self.addendum * self.module
+
+    @property
+    def root_radius(self) -> float:
+        """r_f = r - h_f* m [m]."""
+        return self.pitch_radius - self.dedendum * self.module
+
+    @property
+    def half_base_angle(self) -> float:
+        """α₂ = π/(2Z) + inv α₀: half tooth angle on the base circle [rad]."""
+        return math.pi / (2.0 * self.teeth) + float(involute(self.pressure_angle))
+
+    def flank_angle(self, radius: np.ndarray) -> np.ndarray:
+        """Polar angle φ of the flank from the centre line at ``radius`` [m] -> [rad].
+
+        φ = α₂ - inv(arccos(r_b/ρ)) on the involute (ρ >= r_b); α₂ on the
+        radial line below the base circle.
+        """
+        rho = np.asarray(radius, dtype=float)
+        c = np.clip(self.base_radius / np.maximum(rho, self.base_radius), -1.0, 1.0)
+        return self.half_base_angle - involute(np.arccos(c))
+
+    def section(self, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(x, h): position along the centre line and half thickness at a flank radius [m]."""
+        rho = np.asarray(radius, dtype=float)
+        phi = self.flank_angle(rho)
+        return rho * np.cos(phi), rho * np.sin(phi)
+
+    @property
+    def root_half_thickness(self) -> float:
+        """h_f: half thickness of the tooth at the root circle [m]."""
+        return float(self.section(np.array(self.root_radius))[1])
+
+    def validate(self, flag_bore: str = "bore") -> None:
+        """Check the geometry (tip above root, bore inside the root circle)."""
+        if not (0.0 < self.bore_radius < self.root_radius):
+            raise ParameterError(
+                flag_bore, 2.0 * self.bore_radius,
+                f"bore diameter must lie in (0, {2.0 * self.root_radius:g}) m "
+                f"(the root circle of the {self.teeth}-tooth gear)")
+        if not self.flank_angle(np.array(self.tip_radius)) > 0.0:
+            raise ParameterError("module", self.module, "gives pointed teeth (no top land)")
+
+
+def crack_boundary(gear: ToothGeometry, x: np.ndarray, depth: float, angle: float) -> np.ndarray:
+    """Edge of the stressed material on the cracked side at sections ``x`` [m] (signed, m).
+
+    h_q = h_f - q sin ν up to the crack tip's section x_q = x_f + q cos ν,
+    then rising at 45° (the load spreads around the tip): h_q + (x - x_q).
+    """
+    xf, hf = gear.section(np.array(gear.root_radius))
+    hq = float(hf) - depth * math.sin(angle)
+    xq = float(xf) + depth * math.cos(angle)
+    return hq + np.maximum(np.asarray(x) - xq, 0.0)
+
+
+def ligament_ratio(gear: ToothGeometry, depth: float, angle: float) -> float:
+    """Smallest (h_x + edge)/(2 h_f) over the tooth: the uncracked share left [-]."""
+    rho = np.linspace(gear.root_radius, gear.tip_radius, 2001)
+    x, h = gear.section(rho)
+    edge = np.minimum(h, crack_boundary(gear, x, depth, angle))
+    return float(np.min(h + edge) / (2.0 * gear.root_half_thickness))
+
+
+def hertz_compliance(young: float, poisson: float, face_width: float) -> float:
+    """1/k_h = 4(1 - ν²)/(π E L) [m/N] (Yang & Sun 1985), equal materials."""
+    return 4.0 * (1.0 - poisson**2) / (math.pi * young * face_width)
+
+
+def _sainsot(name: str, hf: float, theta_f: float) -> float:
+    a, b, c, d, e, f = SAINSOT_COEFFICIENTS[name]
+    return a / theta_f**2 + b * hf**2 + c * hf / theta_f + d / theta_f + e * hf + f
+
+
+def tooth_compliances(
+    gear: ToothGeometry,
+    contact_radius: np.ndarray,
+    young: float,
+    poisson: float,
+    face_width: float,
+    crack_depth: float = 0.0,
+    crack_angle: float = math.pi / 4.0,
+) -> dict[str, np.ndarray]:
+    """Bending, shear, axial and fillet-foundation compliances of one tooth [m/N].
+
+    Parameters
+    ----------
+    gear : ToothGeometry
+        The tooth.
+    contact_radius : array
+        Radius of the contact point on this gear [m], in [max(r_b, r_f), r_a].
+    young, poisson : float
+        E [Pa], ν [-].
+    face_width : float
+        L [m].
+    crack_depth, crack_angle : float
+        Root crack q [m] and ν [rad] (module docstring); q = 0: healthy.
+
+    Returns
+    -------
+    dict
+        ``bending``, ``shear``, ``axial``, ``fillet`` arrays like ``contact_radius``.
+    """
+    rc = np.asarray(contact_radius, dtype=float)
+    shear_mod = young / (2.0 * (1.0 + poisson))
+    alpha_c = np.arccos(np.clip(gear.base_radius / np.maximum(rc, gear.base_radius), -1, 1))
+    a1 = np.tan(alpha_c) - gear.half_base_angle
+    xc, hc = gear.section(rc)
+    rf = gear.root_radius
+    # Gauss-Legendre in the flank radius from r_f to r_c
+    g, w = np.polynomial.legendre.leggauss(_GAUSS)
+    half = 0.5 * (rc - rf)[..., None]
+    rho = rf + half * (g + 1.0)
+    x, h = gear.section(rho)
+    # dx/dρ by the exact derivative of ρ cos φ(ρ): dφ/dρ = -tan(α_ρ)/ρ on the involute
+    inv_arg = np.clip(gear.base_radius / np.maximum(rho, gear.base_radius), -1, 1)
+    dphi = np.where(rho > gear.base_radius, -np.tan(np.arccos(inv_arg)) / rho, 0.0)
+    phi = gear.flank_angle(rho)
+    dx = (np.cos(phi) - rho * np.sin(phi) * dphi) * half * w
+    h_cut = h
+    if crack_depth > 0.0:
+        h_cut = np.minimum(h, crack_boundary(gear, x, crack_depth, crack_angle))
+    thick = h + h_cut
+    c1, s1 = np.cos(a1)[..., None], np.sin(a1)[..., None]
+    arm = (xc[..., None] - x) * c1 - hc[..., None] * s1
+    bending = np.sum(arm**2 * dx / (young * thick**3 * face_width / 12.0), axis=-1)
+    shear = np.sum(1.2 * c1**2 * dx / (shear_mod * thick * face_width), axis=-1)
+    axial = np.sum(s1**2 * dx / (young * 2.0 * h * face_width), axis=-1)
+    # Sainsot's fillet foundation
+    theta_f = float(gear.flank_angle(np.array(rf)))
+    s_f = 2.0 * rf * theta_f
+    hfi = rf / gear.bore_radius
+    u_f = xc - hc * np.tan(a1) - rf
+    ls, ms, ps, qs = (_sainsot(k, hfi, theta_f) for k in "LMPQ")
+    fillet = np.cos(a1) ** 2 / (young * face_width) * (
+        ls * (u_f / s_f) ** 2 + ms * (u_f / s_f) + ps * (1.0 + qs * np.tan(a1) ** 2))
+    return {"bending": bending, "shear": shear, "axial": axial, "fillet": fillet}
+
+
+@dataclass(frozen=True)
+class GearPair:
+    """A spur pair at standard centre distance, the driver being ``gear1``.
+
+    Attributes
+    ----------
+    gear1, gear2 : ToothGeometry
+        Driving (input) and driven gear.
+    young, poisson : float
+        E [Pa], ν [-] of both gears.
+    face_width : float
+        L [m].
+    """
+
+    gear1: ToothGeometry
+    gear2: ToothGeometry
+    young: float = 2.0e11
+    poisson: float = 0.3
+    face_width: float = 0.01
+
+    @property
+    def centre_distance(self) -> float:
+        """a = r_1 + r_2 [m]."""
+        return self.gear1.pitch_radius + self.gear2.pitch_radius
+
+    @property
+    def base_pitch(self) -> float:
+        """p_b = π m cos α₀ [m]."""
+        return math.pi * self.gear1.module * math.cos(self.gear1.pressure_angle)
+
+    @property
+    def path_start(self) -> float:
+        """Distance from the driver's tangency point T₁ where contact begins [m]."""
+        g2 = self.gear2
+        return (self.centre_distance * math.sin(self.gear1.pressure_angle)
+                - math.sqrt(g2.tip_radius**2 - g2.base_radius**2))
+
+    @property
+    def path_end(self) -> float:
+        """Distance from T₁ where contact ends (the driver's tip) [m]."""
+        g1 = self.gear1
+        return math.sqrt(g1.tip_radius**2 - g1.base_radius**2)
+
+    @property
+    def contact_ratio(self) -> float:
+        """ε = (length of the path of contact) / p_b [-]."""
+        return (self.path_end - self.path_start) / self.base_pitch
+
+    def contact_radii(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Contact radii on gear 1 and 2 [m] at ``s`` base pitches after the start of contact."""
+        l1 = self.path_start + np.asarray(s, dtype=float) * self.base_pitch
+        l2 = self.centre_distance * math.sin(self.gear1.pressure_angle) - l1
+        return (np.sqrt(self.gear1.base_radius**2 + l1**2),
+                np.sqrt(self.gear2.base_radius**2 + l2**2))
+
+    def validate(self) -> None:
+        """Check both gears and that the active flank lies above each root circle."""
+        self.gear1.validate("bore")
+        self.gear2.validate("bore")
+        r1, r2 = self.contact_radii(np.array([0.0, self.contact_ratio]))
+        if r1[0] < max(self.gear1.root_radius, self.gear1.base_radius) or r2[1] < max(
+                self.gear2.root_radius, self.gear2.base_radius):
+            raise ParameterError("mesh.teeth", (self.gear1.teeth, self.gear2.teeth),
+                                 "contact would start below the root circle (interference)")
+        if not 1.0 <= self.contact_ratio < 3.0:
+            raise ParameterError("contact ratio", self.contact_ratio, "must lie in [1, 3)")
+
+    def pair_compliance(self, s: np.ndarray, crack_depth: float = 0.0,
+                        crack_angle: float = math.pi / 4.0, cracked: int = 1,
+                        parts: bool = False):
+        """Compliance of one tooth pair [m/N] at ``s`` base pitches into its contact.
+
+        The crack (``crack_depth`` [m], ``crack_angle`` [rad]) sits on the tooth
+        of gear ``cracked`` (1 or 2). ``parts=True`` also returns the terms.
+        """
+        r1, r2 = self.contact_radii(s)
+        q1, q2 = (crack_depth, 0.0) if cracked == 1 else (0.0, crack_depth)
+        c1 = tooth_compliances(self.gear1, r1, self.young, self.poisson, self.face_width, q1,
+                               crack_angle)
+        c2 = tooth_compliances(self.gear2, r2, self.young, self.poisson, self.face_width, q2,
+                               crack_angle)
+        kh = hertz_compliance(self.young, self.poisson, self.face_width)
+        total = kh + sum(c1.values()) + sum(c2.values())
+        if parts:
+            return total, {"hertz": kh, "gear1": c1, "gear2": c2}
+        return total
+
+
+@dataclass(frozen=True)
+class MeshTable:
+    """Mesh stiffness over one revolution of the cracked gear, as cell means.
+
+    Attributes
+    ----------
+    cells : ndarray (Z_c · n_per_mesh,)
+        Mean stiffness of each cell [N/m]; cell j covers mesh positions
+        [j, j+1)/n_per_mesh (in mesh periods after the cracked tooth enters).
+    healthy : ndarray (n_per_mesh,)
+        Cell means of the healthy stiffness over one mesh period [N/m]
+        (cell 0 starts where a new pair enters: two pairs in [0, ε - 1)).
+    n_per_mesh : int
+        Cells per mesh period.
+    teeth : int
+        Z_c, mesh periods per revolution of the cracked gear.
+    contact_ratio : float
+        ε [-].
+    """
+
+    cells: np.ndarray
+    healthy: np.ndarray
+    n_per_mesh: int
+    teeth: int
+    contact_ratio: float
+
+    @property
+    def k_mean(self) -> float:
+        """Mean healthy stiffness [N/m]."""
+        return float(self.healthy.mean())
+
+    def _cumulative(self) -> np.ndarray:
+        c = np.empty(self.cells.size + 1)
+        c[0] = 0.0
+        np.cumsum(self.cells, out=c[1:])
+        return c / self.n_per_mesh
+
+    def average(self, w: np.ndarray, window: float) -> np.ndarray:
+        """Mean stiffness over [w - window/2, w + window/2] [N/m].
+
+        ``w`` and ``window`` in mesh periods after the cracked tooth enters
+        (periodic over Z_c); exact for the piecewise-constant cells.
+        """
+        w = np.asarray(w, dtype=float)
+        n_tot = self.cells.size
+        span = float(self.teeth)
+        if window <= 0.0:
+            j = np.floor(np.mod(w, span) * self.n_per_mesh).astype(np.int64) % n_tot
+            return self.cells[j]
+        cum = self._cumulative()
+        total = cum[-1]
+        grid = np.arange(n_tot + 1) / self.n_per_mesh
+
+        def integral(u: np.ndarray) -> np.ndarray:
+            n = np.floor(u / span)
+            return n * total + np.interp(u - n * span, grid, cum)
+
+        lo = w - window / 2.0
+        base = np.floor(lo / span) * span
+        return (integral(w + window / 2.0 - base) - integral(lo - base)) / window
+
+
+@dataclass(frozen=True)
+class TipRelief:
+    """Linear tip relief of both gears and the load it is evaluated at.
+
+    Attributes
+    ----------
+    amount : float
+        Material removed at the tip C_a [m], measured along the line of action.
+    start : float
+        Where the relief starts, in base pitches from the tip end of the path
+        (``1`` = "long" relief over the whole double-contact zone, ε - 1) —
+        given as the fraction of ε - 1 it covers [-], in (0, 1].
+    load : float
+        Normal force F on the mesh [N] at which the loaded stiffness is taken.
+    """
+
+    amount: float = 0.0
+    start: float = 1.0
+    load: float = 0.0
+
+
+def relief_gap(pair: GearPair, s: np.ndarray, relief: TipRelief) -> np.ndarray:
+    """Gap e(s) [m] of a pair at ``s`` base pitches into contact, from both tip reliefs.
+
+    The driven gear's tip meets the driver at the start of contact (s = 0),
+    the driver's tip at the end (s = ε): e = C_a (1 - s/l) for s < l and
+    C_a (s - (ε - l))/l for s > ε - l, l = ``start`` · (ε - 1).
+    """
+    s = np.asarray(s, dtype=float)
+    if relief.amount <= 0.0:
+        return np.zeros_like(s)
+    eps = pair.contact_ratio
+    ln = relief.start * (eps - 1.0)
+    e = relief.amount * np.maximum(1.0 - s / ln, 0.0)
+    return e + relief.amount * np.maximum((s - (eps - ln)) / ln, 0.0)
+
+
+def loaded_stiffness(compliance: np.ndarray, gap: np.ndarray, on: np.ndarray,
+                     load: float) -> np.ndarray:
+    """Secant mesh stiffness F/δ [N/m] of pairs in parallel with gaps.
+
+    δ solves F = Σ_j max(0, δ - e_j)/c_j over the pairs ``on`` (axis 1), c_j
+    [m/N], e_j [m]; without gaps this is Σ 1/c_j whatever F.
+    """
+    c = np.where(on, compliance, np.inf)
+    e = np.where(on, gap, np.inf)
+    if load <= 0.0 or not np.any(np.isfinite(e) & (e > 0.0)):
+        return np.sum(np.where(on, 1.0 / np.where(on, compliance, 1.0), 0.0), axis=1)
+    order = np.argsort(e, axis=1)
+    e = np.take_along_axis(e, order, axis=1)
+    kk = 1.0 / np.take_along_axis(c, order, axis=1)
+    e0 = np.where(np.isfinite(e), e, 0.0)
+    s_k = np.cumsum(kk, axis=1)
+    s_ke = np.cumsum(kk * e0, axis=1)
+    delta = (load + s_ke) / np.where(s_k > 0, s_k, np.inf)
+    nxt = np.concatenate([e[:, 1:], np.full((e.shape[0], 1), np.inf)], axis=1)
+    ok = (delta >= e) & (delta <= nxt) & np.isfinite(e)
+    m = np.argmax(ok, axis=1)
+    d = delta[np.arange(delta.shape[0]), m]
+    return load / d
+
+
+@functools.lru_cache(maxsize=64)
+def mesh_table(pair: GearPair, crack_depth: float = 0.0, crack_angle: float = math.pi / 4.0,
+               cracked: int = 1, n_per_mesh: int = 256, relief: TipRelief = TipRelief(),
+               sub: int = 8) -> MeshTable:
+    """Tabulate the PE mesh stiffness over one revolution of the cracked gear [N/m].
+
+    Pairs are summed over the mesh cycle: at mesh position w (mesh periods
+    after the cracked tooth entered), the pairs at s = frac(w) + j
+    (j = 0, 1, ...) with s < ε are in contact, their stiffnesses in parallel
+    (with tip relief, loaded: :func:`loaded_stiffness`). The cracked tooth's
+    pair (s = w, for w < ε) has the cracked compliance over its whole
+    engagement, once per revolution (Z_c mesh periods) of the cracked gear.
+    Each cell holds the mean of ``sub`` point values.
+    """
+    pair.validate()
+    eps = pair.contact_ratio
+    z_c = pair.gear1.teeth if cracked == 1 else pair.gear2.teeth
+    n_pairs = int(math.ceil(eps))
+    npts = n_per_mesh * sub
+
+    def points(w: np.ndarray, with_crack: bool) -> np.ndarray:
+        s = np.mod(w, 1.0)[:, None] + np.arange(n_pairs)[None, :]
+        on = s < eps
+        comp = np.ones_like(s)
+        comp[on] = pair.pair_compliance(s[on])
+        if with_crack:
+            is_c = on & (np.abs(s - w[:, None]) < 1e-9)
+            if np.any(is_c):
+                comp[is_c] = pair.pair_compliance(s[is_c], crack_depth, crack_angle, cracked)
+        return loaded_stiffness(comp, relief_gap(pair, s, relief), on, relief.load)
+
+    u = (np.arange(npts) + 0.5) / npts
+    healthy_pts = points(u, False)
+    healthy = healthy_pts.reshape(n_per_mesh, sub).mean(axis=1)
+    cells_pts = np.tile(healthy_pts, z_c)
+    if crack_depth > 0.0:
+        w = (np.arange(n_pairs * npts) + 0.5) / npts
+        cells_pts[: w.size] = points(w, True)
+    cells = cells_pts.reshape(-1, sub).mean(axis=1)
+    return MeshTable(cells=cells, healthy=healthy, n_per_mesh=n_per_mesh, teeth=z_c,
+                     contact_ratio=eps)
+
+
+def max_crack_depth(pair: GearPair, crack_angle: float, cracked: int = 1) -> float:
+    """Largest depth q [m] of the model: the thinnest ligament keeps 10 % of 2 h_f."""
+    from scipy.optimize import brentq
+
+    g = pair.gear1 if cracked == 1 else pair.gear2
+    hi = 4.0 * g.root_half_thickness / math.sin(crack_angle)
+    return float(brentq(lambda q: ligament_ratio(g, q, crack_angle) - LIGAMENT_MIN, 0.0, hi,
+                        xtol=1e-12))
+
+
+def stiffness_drop(pair: GearPair, crack_depth: float, crack_angle: float = math.pi / 4.0,
+                   cracked: int = 1, relief: TipRelief = TipRelief(), n: int = 256) -> float:
+    """δ: the largest relative drop of the mesh stiffness caused by the crack [-].
+
+    max over the cracked tooth's engagement of (k_healthy - k_cracked)/k_healthy,
+    on the point values of :func:`mesh_table` (``n`` cells per mesh period, one
+    point each).
+    """
+    if crack_depth <= 0.0:
+        return 0.0
+    cr = mesh_table(pair, float(crack_depth), crack_angle, cracked, n, relief, 1)
+    m = int(math.ceil(pair.contact_ratio)) * n
+    kc = cr.cells[:m]
+    kh = np.tile(cr.healthy, int(math.ceil(pair.contact_ratio)))
+    return float(np.max((kh - kc) / kh))
+
+
+def crack_depth_for_drop(pair: GearPair, drop: float, crack_angle: float = math.pi / 4.0,
+                         cracked: int = 1, relief: TipRelief = TipRelief()) -> float:
+    """Inverse of :func:`stiffness_drop`: the depth q [m] whose largest drop is δ = ``drop``."""
+    from scipy.optimize import brentq
+
+    if drop <= 0.0:
+        return 0.0
+    q_max = max_crack_depth(pair, crack_angle, cracked)
+    d_max = stiffness_drop(pair, q_max, crack_angle, cracked, relief)
+    if not drop <= d_max:
+        raise ParameterError("crack", drop,
+                             f"must lie in [0, {d_max:.4f}] with the geometric crack model "
+                             f"(the deepest crack of the model, q = {q_max:.4g} m at "
+                             f"{math.degrees(crack_angle):g} deg)")
+    return float(brentq(lambda q: stiffness_drop(pair, q, crack_angle, cracked, relief) - drop,
+                        0.0, q_max, xtol=1e-10, rtol=1e-8))
