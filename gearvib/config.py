@@ -156,9 +156,14 @@ def _coerce(name: str, value: Any, hint: Any, current: Any) -> Any:
     return value
 
 
-def to_toml(config: Mapping[str, Any]) -> str:
-    """Serialise nested plain dicts to TOML (tables for nested dicts)."""
+def to_toml(config: Mapping[str, Any], comments: Mapping[str, str] | None = None) -> str:
+    """Serialise nested plain dicts to TOML (tables for nested dicts).
+
+    ``comments`` maps a dotted key (``"gearbox.mesh.stiffness_model"``) to a
+    comment written after its value (e.g. the names a model registry accepts).
+    """
     lines: list[str] = []
+    comments = comments or {}
 
     def emit(table: Mapping[str, Any], path: list[str]) -> None:
         scalars = {k: v for k, v in table.items() if not isinstance(v, Mapping)}
@@ -171,7 +176,8 @@ def to_toml(config: Mapping[str, Any]) -> str:
             if v is None:
                 lines.append(f"# {k} = (unset)")
             else:
-                lines.append(f"{k} = {_toml_value(v)}")
+                note = comments.get(".".join([*path, k]))
+                lines.append(f"{k} = {_toml_value(v)}" + (f"  # {note}" if note else ""))
         for k, v in subtables.items():
             emit(v, [*path, k])
 

@@ -104,3 +104,50 @@ def progress(iterable: Iterable | None = None, *, total: int | None = None, desc
 
     return tqdm(iterable, total=total, desc=desc, unit=unit, file=sys.stderr,
                 disable=not enabled, dynamic_ncols=True, leave=False)
+
+
+def add_gear_geometry(p: argparse.ArgumentParser, mesh_model_flag: str = "--mesh-model") -> None:
+    """Flags of the tooth geometry, the mesh-stiffness and crack models (docs/model.md).
+
+    Defaults ``None`` keep the config's values; choices come from
+    :mod:`gearvib.model.registry`.
+    """
+    from gearvib.model.registry import CRACK_MODELS, MESH_STIFFNESS_MODELS
+
+    p.add_argument(mesh_model_flag, dest="mesh_model", choices=tuple(MESH_STIFFNESS_MODELS),
+                   default=None,
+                   help="mesh-stiffness model: " + "; ".join(
+                       f"{k}: {v.description}" for k, v in MESH_STIFFNESS_MODELS.items())
+                   + " (default: the config's, potential_energy)")
+    p.add_argument("--crack-model", choices=tuple(CRACK_MODELS), default=None,
+                   help="crack model: " + "; ".join(
+                       f"{k}: {v.description}" for k, v in CRACK_MODELS.items())
+                   + " (default: the config's, geometric)")
+    p.add_argument("--crack-depth", type=float, default=None, metavar="M",
+                   help="root-crack depth q [m] instead of --crack (0 up to the deepest crack "
+                        "leaving a 10 %% ligament)")
+    p.add_argument("--crack-angle", type=float, default=None, metavar="DEG",
+                   help="crack angle ν to the tooth centre line [deg], in (0, 90) (default 45)")
+    p.add_argument("--face-width", type=float, default=None, metavar="M",
+                   help="face width of both gears [m] (default 0.00784: mean 1.5e8 N/m)")
+    p.add_argument("--bore", type=float, default=None, metavar="M",
+                   help="bore diameter of both gear bodies [m], below the root circle "
+                        "(default 0.036, the shaft)")
+    p.add_argument("--tip-relief", type=float, default=None, metavar="M",
+                   help="linear tip relief of both gears [m] (default 0; > 0: loaded stiffness "
+                        "at the run's mesh force)")
+
+
+def apply_gear_geometry(params: Any, args: argparse.Namespace) -> Any:
+    """``params`` (GearboxParams) with the flags of :func:`add_gear_geometry` applied."""
+    import dataclasses
+
+    mesh = {k: v for k, v in (("stiffness_model", args.mesh_model),
+                              ("face_width", args.face_width),
+                              ("bore_diameter", args.bore),
+                              ("tip_relief", args.tip_relief)) if v is not None}
+    defects = {k: v for k, v in (("crack_model", args.crack_model),
+                                 ("crack_angle_deg", args.crack_angle)) if v is not None}
+    return dataclasses.replace(params,
+                               mesh=dataclasses.replace(params.mesh, **mesh),
+                               defects=dataclasses.replace(params.defects, **defects))

@@ -28,10 +28,15 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = config.load_config(args.config)
     sections = {}
+    comments: dict[str, str] = {}
     for name in config.SECTIONS:
         try:
-            sections[name] = config.to_dict(config.section_from_config(name, cfg))
+            obj = config.section_from_config(name, cfg)
+            sections[name] = config.to_dict(obj)
+            notes = getattr(type(obj), "config_comments", None)
+            if notes is not None:
+                comments.update({f"{name}.{k}": v for k, v in notes().items()})
         except ImportError as exc:  # a part not installed/built yet: say so, show the rest
             common.info(f"gearvib config: section [{name}] unavailable ({exc})")
-    sys.stdout.write(config.to_toml(sections))
+    sys.stdout.write(config.to_toml(sections, comments))
     return 0

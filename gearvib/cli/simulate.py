@@ -21,6 +21,12 @@ Nodes 4 and 5 are the pinion and the wheel; the mill sits on node 8.
 
   gearvib simulate --crack 0.3 --duration 2 --out signals.npz
   gearvib simulate --mill-forces forces.npz --crack 0.3 --duration 3 --out signals.npz
+  gearvib simulate --crack-depth 0.0035 --crack-angle 45 --out signals.npz
+
+--crack δ is the largest relative drop of the mesh stiffness; with the
+default geometric crack it is turned into the root-crack depth that causes
+it (see 'gearvib mesh'). The mesh stiffness comes from the tooth geometry
+(potential energy) unless --mesh-model square (the paper's Eq. 8).
 
 Every model parameter: 'gearvib config show' ([gearbox] section), any subset
 back in with --config FILE. See docs/model.md.
@@ -32,6 +38,7 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_duration(p, 2.0)
     common.add_fs(p, 20000.0, "output sampling frequency")
     common.add_crack(p, 0.0)
+    common.add_gear_geometry(p)
     p.add_argument("--eccentricity", type=float, default=1e-6, metavar="M",
                    help="eccentricity of the eccentric gear [m] (paper §4.2; default: 1e-06)")
     p.add_argument("--mill-forces", metavar="FILE", default=None,
@@ -71,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
             "mill-policy", args.mill_policy, ("error", "tile", "zero")))
     if args.mill_torque is not None:
         loads = dataclasses.replace(loads, mill_torque=args.mill_torque)
-    params = dataclasses.replace(params, loads=loads)
+    params = common.apply_gear_geometry(dataclasses.replace(params, loads=loads), args)
     labels = assemble(params).dof_labels
     channels = None
     if args.channels:
@@ -83,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
 
     resp = simulate(params, rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
                     eccentricity=args.eccentricity, mill_forces=mill, noise_std=args.noise,
-                    seed=args.seed, progress=sys.stderr.isatty())
+                    seed=args.seed, progress=sys.stderr.isatty(), crack_depth=args.crack_depth)
     resp.meta["parameters"]["run"]["mill_forces_file"] = args.mill_forces
     path = resp.save(out, channels)
     info = resp.info
@@ -94,7 +101,10 @@ def run(args: argparse.Namespace) -> int:
         quiet=args.json)
     if args.json:
         summary = resp.summary(channels)
-        summary.update({"out": str(path), "crack": args.crack, "eccentricity_m": args.eccentricity,
+        summary.update({"out": str(path), "crack": info["crack_severity"],
+                        "crack_depth_m": info["crack_depth_m"],
+                        "stiffness_model": info["stiffness_model"],
+                        "crack_model": info["crack_model"], "eccentricity_m": args.eccentricity,
                         "mill_forces": args.mill_forces, "noise_std": args.noise,
                         "seed": args.seed, "channels": channels or list(labels)})
         common.emit_json(summary)

@@ -153,7 +153,7 @@ class MeshParams:
         ``"square"`` model only. 0: the exact square wave of Eq. 8; N > 0: its
         Fourier series truncated after N harmonics of the mesh frequency [-].
     face_width : float
-        Face width L of both gears [m] (choice: 8.66 mm, the width for which
+        Face width L of both gears [m] (choice: 7.84 mm, the width for which
         the potential-energy mean stiffness is the paper's k_m = 1.5e8 N/m;
         the paper gives none).
     bore_diameter : float
@@ -196,7 +196,7 @@ class MeshParams:
     mean_stiffness: float = 1.5e8  # N/m
     stiffness_ratio: float = 1.5  # -
     stiffness_harmonics: int = 1  # -
-    face_width: float = 8.66e-3  # m
+    face_width: float = 7.84e-3  # m
     bore_diameter: float = 0.036  # m
     dedendum_coefficient: float = 1.25  # -
     young_modulus: float = 2.0e11  # Pa
@@ -524,6 +524,14 @@ class GearboxParams:
                 "gearbox.output_shaft.gear_position", self.output_shaft.gear_position,
                 f"must equal input_shaft.gear_position = {self.input_shaft.gear_position} m "
                 "(the two gears mesh in one plane)")
+
+    @staticmethod
+    def config_comments() -> dict[str, str]:
+        """Comments of ``gearvib config show``: the names each model registry accepts."""
+        from gearvib.model.registry import CRACK_MODELS, MESH_STIFFNESS_MODELS
+
+        return {"mesh.stiffness_model": "one of " + ", ".join(MESH_STIFFNESS_MODELS),
+                "defects.crack_model": "one of " + ", ".join(CRACK_MODELS)}
 
     @classmethod
     def paper_literal(cls) -> GearboxParams:

@@ -209,7 +209,7 @@ def prepare(
     rpm, duration, fs, crack, eccentricity, _, _ = _validate(
         rpm, duration, fs, crack, eccentricity, 0.0, 0, p)
     if crack_depth is not None:
-        crack_depth = check_range("crack-depth", crack_depth, 0.0, 1.0, unit="m")
+        crack_depth = check_range("crack-depth", crack_depth, unit="m")  # range: resolve_crack
     resistive = -p.loads.resistive_torque
     if mill_forces is not None and p.loads.mill_torque in ("mean", "full"):
         resistive = float(np.mean(mill_forces.torque))

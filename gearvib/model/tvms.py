@@ -96,6 +96,12 @@ class ToothGeometry:
         h_a*, h_f* [-] (1 and 1.25: ISO 53 profile A).
     bore_radius : float
         Inner radius of the gear body r_int [m] (Sainsot's foundation).
+    fillet : bool
+        True: the root is the trochoid cut by the rack's rounded tip (radius
+        ρ = c* m / (1 - sin α₀), the full-round tip), the involute starting at
+        the form circle (Ma et al. 2014, doi:10.1016/j.engfailanal.2014.03.005
+        eqs. for the transition curve); False: the involute extended down to
+        the root circle (the usual simplification when r_f > r_b).
     """
 
     module: float
@@ -104,6 +110,7 @@ class ToothGeometry:
     addendum: float = 1.0
     dedendum: float = 1.25
     bore_radius: float = 0.018
+    fillet: bool = True
 
     @property
     def pitch_radius(self) -> float:
@@ -147,9 +154,78 @@ class ToothGeometry:
         return rho * np.cos(phi), rho * np.sin(phi)
 
     @property
+    def cutter_tip_radius(self) -> float:
+        """ρ = c* m / (1 - sin α₀): tip radius of the generating rack [m]."""
+        return ((self.dedendum - self.addendum) * self.module
+                / (1.0 - math.sin(self.pressure_angle)))
+
+    @property
+    def form_radius(self) -> float:
+        """Radius where the involute starts [m] (form circle; r_f without the fillet)."""
+        if not self.fillet:
+            return max(self.root_radius, self.base_radius)
+        rb, a = self.base_radius, self.pressure_angle
+        return math.sqrt((rb * math.tan(a) - self.addendum * self.module / math.sin(a)) ** 2
+                         + rb**2)
+
+    def fillet_section(self, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(x, h) of the rack-generated trochoid fillet at its parameter γ [rad].
+
+        γ runs from π/2 (the root circle, on the centre line's normal) to α₀
+        (the form circle): x = r cos φ - (a₁/sin γ + ρ) sin(γ - φ),
+        h = r sin φ - (a₁/sin γ + ρ) cos(γ - φ), φ = (a₁/tan γ + b₁)/r,
+        a₁ = h_f* m - ρ, b₁ = π m/4 + h_a* m tan α₀ + ρ cos α₀.
+        """
+        g = np.asarray(gamma, dtype=float)
+        m, a, rp, rr = self.module, self.pressure_angle, self.pitch_radius, self.cutter_tip_radius
+        a1 = self.dedendum * m - rr
+        b1 = math.pi * m / 4.0 + self.addendum * m * math.tan(a) + rr * math.cos(a)
+        phi = (a1 / np.tan(g) + b1) / rp
+        arm = a1 / np.sin(g) + rr
+        return rp * np.cos(phi) - arm * np.sin(g - phi), rp * np.sin(phi) - arm * np.cos(g - phi)
+
+    def root_section(self) -> tuple[float, float]:
+        """(x_f, h_f): the root section on the root circle [m]."""
+        if self.fillet:
+            x, h = self.fillet_section(np.array(math.pi / 2.0))
+        else:
+            x, h = self.section(np.array(self.root_radius))
+        return float(x), float(h)
+
+    @property
     def root_half_thickness(self) -> float:
         """h_f: half thickness of the tooth at the root circle [m]."""
-        return float(self.section(np.array(self.root_radius))[1])
+        return self.root_section()[1]
+
+    def beam(self, contact_radius: np.ndarray, n: int = 48
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Quadrature of the tooth beam from the root to ``contact_radius`` [m].
+
+        Returns x, h [m] and the weights dx [m] (Gauss-Legendre, ``n`` nodes
+        on the fillet and ``n`` on the involute), shape (..., 2n) or (..., n).
+        """
+        rc = np.asarray(contact_radius, dtype=float)
+        g, w = np.polynomial.legendre.leggauss(n)
+        r0 = self.form_radius
+        half = 0.5 * (rc - r0)[..., None]
+        rho = r0 + half * (g + 1.0)
+        x, h = self.section(rho)
+        arg = np.clip(self.base_radius / np.maximum(rho, self.base_radius), -1, 1)
+        dphi = np.where(rho > self.base_radius, -np.tan(np.arccos(arg)) / rho, 0.0)
+        phi = self.flank_angle(rho)
+        dx = (np.cos(phi) - rho * np.sin(phi) * dphi) * half * w
+        if not self.fillet:
+            return x, h, dx
+        lo, hi = self.pressure_angle, math.pi / 2.0
+        gam = 0.5 * (hi + lo) + 0.5 * (hi - lo) * g
+        xf, hf = self.fillet_section(gam)
+        d = 1e-7
+        dxdg = (self.fillet_section(gam + d)[0] - self.fillet_section(gam - d)[0]) / (2 * d)
+        dxf = np.abs(dxdg) * 0.5 * (hi - lo) * w
+        shape = rc.shape + (n,)
+        return (np.concatenate([np.broadcast_to(xf, shape), x], axis=-1),
+                np.concatenate([np.broadcast_to(hf, shape), h], axis=-1),
+                np.concatenate([np.broadcast_to(dxf, shape), dx], axis=-1))
 
     def validate(self, flag_bore: str = "bore") -> None:
         """Check the geometry (tip above root, bore inside the root circle)."""
@@ -168,16 +244,15 @@ def crack_boundary(gear: ToothGeometry, x: np.ndarray, depth: float, angle: floa
     h_q = h_f - q sin ν up to the crack tip's section x_q = x_f + q cos ν,
     then rising at 45° (the load spreads around the tip): h_q + (x - x_q).
     """
-    xf, hf = gear.section(np.array(gear.root_radius))
-    hq = float(hf) - depth * math.sin(angle)
-    xq = float(xf) + depth * math.cos(angle)
+    xf, hf = gear.root_section()
+    hq = hf - depth * math.sin(angle)
+    xq = xf + depth * math.cos(angle)
     return hq + np.maximum(np.asarray(x) - xq, 0.0)
 
 
 def ligament_ratio(gear: ToothGeometry, depth: float, angle: float) -> float:
     """Smallest (h_x + edge)/(2 h_f) over the tooth: the uncracked share left [-]."""
-    rho = np.linspace(gear.root_radius, gear.tip_radius, 2001)
-    x, h = gear.section(rho)
+    x, h, _ = gear.beam(np.array(gear.tip_radius), 400)
     edge = np.minimum(h, crack_boundary(gear, x, depth, angle))
     return float(np.min(h + edge) / (2.0 * gear.root_half_thickness))
 
@@ -227,16 +302,7 @@ def tooth_compliances(
     a1 = np.tan(alpha_c) - gear.half_base_angle
     xc, hc = gear.section(rc)
     rf = gear.root_radius
-    # Gauss-Legendre in the flank radius from r_f to r_c
-    g, w = np.polynomial.legendre.leggauss(_GAUSS)
-    half = 0.5 * (rc - rf)[..., None]
-    rho = rf + half * (g + 1.0)
-    x, h = gear.section(rho)
-    # dx/dρ by the exact derivative of ρ cos φ(ρ): dφ/dρ = -tan(α_ρ)/ρ on the involute
-    inv_arg = np.clip(gear.base_radius / np.maximum(rho, gear.base_radius), -1, 1)
-    dphi = np.where(rho > gear.base_radius, -np.tan(np.arccos(inv_arg)) / rho, 0.0)
-    phi = gear.flank_angle(rho)
-    dx = (np.cos(phi) - rho * np.sin(phi) * dphi) * half * w
+    x, h, dx = gear.beam(rc, _GAUSS)
     h_cut = h
     if crack_depth > 0.0:
         h_cut = np.minimum(h, crack_boundary(gear, x, crack_depth, crack_angle))
@@ -247,7 +313,7 @@ def tooth_compliances(
     shear = np.sum(1.2 * c1**2 * dx / (shear_mod * thick * face_width), axis=-1)
     axial = np.sum(s1**2 * dx / (young * 2.0 * h * face_width), axis=-1)
     # Sainsot's fillet foundation
-    theta_f = float(gear.flank_angle(np.array(rf)))
+    theta_f = math.asin(gear.root_half_thickness / rf)
     s_f = 2.0 * rf * theta_f
     hfi = rf / gear.bore_radius
     u_f = xc - hc * np.tan(a1) - rf
@@ -314,11 +380,11 @@ class GearPair:
 
     def validate(self) -> None:
         """Check both gears and that the active flank lies above each root circle."""
-        self.gear1.validate("bore")
-        self.gear2.validate("bore")
+        g = min((self.gear1, self.gear2), key=lambda x: x.root_radius)
+        g.validate("bore")
+        (self.gear2 if g is self.gear1 else self.gear1).validate("bore")
         r1, r2 = self.contact_radii(np.array([0.0, self.contact_ratio]))
-        if r1[0] < max(self.gear1.root_radius, self.gear1.base_radius) or r2[1] < max(
-                self.gear2.root_radius, self.gear2.base_radius):
+        if r1[0] < self.gear1.form_radius or r2[1] < self.gear2.form_radius:
             raise ParameterError("mesh.teeth", (self.gear1.teeth, self.gear2.teeth),
                                  "contact would start below the root circle (interference)")
         if not 1.0 <= self.contact_ratio < 3.0:
@@ -512,6 +578,7 @@ def mesh_table(pair: GearPair, crack_depth: float = 0.0, crack_angle: float = ma
                      contact_ratio=eps)
 
 
+@functools.lru_cache(maxsize=64)
 def max_crack_depth(pair: GearPair, crack_angle: float, cracked: int = 1) -> float:
     """Largest depth q [m] of the model: the thinnest ligament keeps 10 % of 2 h_f."""
     from scipy.optimize import brentq
@@ -539,6 +606,7 @@ def stiffness_drop(pair: GearPair, crack_depth: float, crack_angle: float = math
     return float(np.max((kh - kc) / kh))
 
 
+@functools.lru_cache(maxsize=256)
 def crack_depth_for_drop(pair: GearPair, drop: float, crack_angle: float = math.pi / 4.0,
                          cracked: int = 1, relief: TipRelief = TipRelief()) -> float:
     """Inverse of :func:`stiffness_drop`: the depth q [m] whose largest drop is δ = ``drop``."""

@@ -23,7 +23,7 @@ from gearvib.model.tvms import (
 )
 
 ALPHA = math.radians(20.0)
-E, NU, L = 2.0e11, 0.3, 8.66e-3
+E, NU, L = 2.0e11, 0.3, 7.84e-3
 NU_CRACK = math.radians(45.0)
 
 
@@ -51,7 +51,7 @@ def test_hertz_term_is_its_closed_form(pair):
 
 def test_bending_shear_axial_against_direct_quadrature():
     """The three beam integrals, re-derived here with scipy.quad along the involute."""
-    g = ToothGeometry(0.002, 66, ALPHA, bore_radius=0.018)
+    g = ToothGeometry(0.002, 66, ALPHA, bore_radius=0.018, fillet=False)
     rb, a2 = g.base_radius, math.pi / 132 + (math.tan(ALPHA) - ALPHA)
     rc = 0.0665
     ac = math.acos(rb / rc)
@@ -81,6 +81,38 @@ def test_bending_shear_axial_against_direct_quadrature():
     assert c["bending"][0] == pytest.approx(kb, rel=1e-6)
     assert c["shear"][0] == pytest.approx(ks, rel=1e-6)
     assert c["axial"][0] == pytest.approx(ka, rel=1e-6)
+
+
+def test_fillet_joins_root_circle_and_involute():
+    """The rack-tip trochoid starts on the root circle and ends on the involute at the
+    form circle r_c = √((r_b tan α - h_a m / sin α)² + r_b²) (hand formula)."""
+    g = ToothGeometry(0.002, 66, ALPHA)
+    x0, h0 = g.fillet_section(np.array(math.pi / 2))
+    assert math.hypot(x0, h0) == pytest.approx(g.root_radius, rel=1e-12)
+    rb = 0.066 * math.cos(ALPHA)
+    rc = math.sqrt((rb * math.tan(ALPHA) - 0.002 / math.sin(ALPHA)) ** 2 + rb**2)
+    x1, h1 = g.fillet_section(np.array(ALPHA))
+    xi, hi = g.section(np.array(rc))
+    assert (x1, h1) == (pytest.approx(float(xi), rel=1e-12), pytest.approx(float(hi), rel=1e-9))
+    # the root is thicker than the involute extended down to the root circle
+    assert h0 > g.section(np.array(g.root_radius))[1]
+
+
+def test_against_ross(pair):
+    """ROSS (ross-rotordynamics GearElementTVMS + Mesh, committed by tools/ross_tvms.py)
+    for the same pair, face width and bore: min, max, mean within 5 %, ε within 0.1 %."""
+    import json
+    from pathlib import Path
+
+    ref = json.loads((Path(__file__).parent / "data" / "ross_tvms.json").read_text())
+    assert ref["face_width_m"] == pytest.approx(L) and ref["bore_diameter_m"] == 0.036
+    t = mesh_table(pair)
+    assert t.healthy.min() == pytest.approx(ref["k_min_n_m"], rel=0.05)
+    assert t.healthy.max() == pytest.approx(ref["k_max_n_m"], rel=0.05)
+    assert t.k_mean == pytest.approx(ref["k_mean_n_m"], rel=0.05)
+    assert pair.contact_ratio == pytest.approx(ref["contact_ratio"], rel=1e-3)
+    _, parts = pair.pair_compliance(np.array([0.5]), parts=True)
+    assert 1 / parts["hertz"] == pytest.approx(ref["hertzian_stiffness_n_m"], rel=1e-12)
 
 
 def test_mean_between_single_and_double_pair_values(pair):
