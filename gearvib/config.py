@@ -232,14 +232,18 @@ def field_units(obj: Any, prefix: str = "") -> dict[str, str]:
     return units
 
 
-def to_toml(config: Mapping[str, Any], units: Mapping[str, str] | None = None) -> str:
+def to_toml(config: Mapping[str, Any], units: Mapping[str, str] | None = None,
+            comments: Mapping[str, str] | None = None) -> str:
     """Serialise nested plain dicts to TOML (tables for nested dicts).
 
     With ``units`` (``dotted.key -> unit``) every value line ends in a
-    ``# [unit]`` comment.
+    ``# [unit]`` comment; ``comments`` maps a dotted key
+    (``"gearbox.mesh.stiffness_model"``) to a further note after it (e.g. the
+    names a model registry accepts).
     """
     units = units or {}
     lines: list[str] = []
+    comments = comments or {}
 
     def emit(table: Mapping[str, Any], path: list[str]) -> None:
         scalars = {k: v for k, v in table.items() if not isinstance(v, Mapping)}
@@ -254,7 +258,8 @@ def to_toml(config: Mapping[str, Any], units: Mapping[str, str] | None = None) -
             if v is None:
                 lines.append(f"# {k} = (unset){tail}")
             else:
-                lines.append(f"{k} = {_toml_value(v)}{tail}")
+                note = comments.get(".".join([*path, k]))
+                lines.append(f"{k} = {_toml_value(v)}{tail}" + (f"  {note}" if note else ""))
         for k, v in subtables.items():
             emit(v, [*path, k])
 

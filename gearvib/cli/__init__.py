@@ -97,7 +97,14 @@ def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
     return new
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"gearvib: warning: {message}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    import warnings
+
+    warnings.formatwarning = _one_line_warning
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
