@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 
 from gearvib.cli import common
@@ -49,6 +50,9 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--channels", default=None, metavar="LIST",
                    help="comma-separated channels to write, e.g. node4_y,node5_y (default: all)")
     common.add_seed(p)
+    p.add_argument("--force", action="store_true",
+                   help="run even beyond the size limits (5e6 output samples, 5e7 solver "
+                        "steps; the estimate is printed first)")
     common.add_config(p)
     common.add_out(p, "signals.npz", "signal file (.npz, .csv or .mat)")
     common.add_json(p)
@@ -64,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.config import load_config, section_from_config
     from gearvib.io import SIGNAL_SUFFIXES, check_output_path, load_mill_forces
     from gearvib.model.assembly import assemble
-    from gearvib.model.simulate import simulate
+    from gearvib.model.simulate import run_size, simulate
 
     out = check_output_path(args.out, flag="--out", suffixes=SIGNAL_SUFFIXES,
                             inputs=[("--mill-forces", args.mill_forces),
@@ -94,10 +98,14 @@ def run(args: argparse.Namespace) -> int:
             if c not in labels:
                 raise ParameterError("--channels", c, "must be one of " + ", ".join(labels))
     mill = load_mill_forces(args.mill_forces, flag="--mill-forces") if args.mill_forces else None
+    if all(math.isfinite(v) and v > 0 for v in (args.duration, args.fs)):
+        size = run_size(params, args.duration, args.fs)
+        common.info(f"gearbox: {size['samples']:.3g} samples, {size['steps']:.3g} solver steps, "
+                    f"~{size['memory_bytes'] / 2**20:.3g} MiB", quiet=args.json)
 
     resp = simulate(params, rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
                     eccentricity=args.eccentricity, mill_forces=mill, noise_std=args.noise,
-                    seed=args.seed, progress=sys.stderr.isatty())
+                    seed=args.seed, progress=sys.stderr.isatty(), force=args.force)
     resp.meta["parameters"]["run"]["mill_forces_file"] = args.mill_forces
     path = resp.save(out, channels)
     info = resp.info

@@ -72,7 +72,21 @@ def mesh_stiffness_series(
     return k
 
 
-def _validate(rpm, duration, fs, crack, eccentricity, noise_std, seed, params):
+def run_size(params: GearboxParams, duration: float, fs: float) -> dict[str, float]:
+    """Estimated size of a run before any work: samples, solver steps, memory [B].
+
+    Steps = (duration + solver.settle_time) · fs · substeps, substeps the
+    smallest integer giving a step <= ``solver.max_step``; memory ≈ 64 B per
+    step (loads, stiffness series) + 2 × 24 DOF × 8 B per output sample.
+    """
+    sub = max(1, math.ceil(1.0 / (fs * params.solver.max_step) - 1e-9))
+    steps = (duration + params.solver.settle_time) * fs * sub
+    samples = duration * fs
+    return {"samples": samples, "steps": steps, "substeps": sub,
+            "memory_bytes": 64.0 * steps + 2 * 24 * 8.0 * samples}
+
+
+def _validate(rpm, duration, fs, crack, eccentricity, noise_std, seed, params, force=False):
     rpm = check_range("rpm", rpm, 0.0, 1e5, low_inclusive=False, unit="rpm")
     duration = check_range("duration", duration, 0.0, 1e5, low_inclusive=False, unit="s")
     fs = check_range("fs", fs, 0.0, 1e8, low_inclusive=False, unit="Hz")
@@ -89,16 +103,19 @@ def _validate(rpm, duration, fs, crack, eccentricity, noise_std, seed, params):
     if duration * fs < 2:
         raise ParameterError("duration", duration,
                              f"must give at least 2 samples at fs = {fs:g} Hz (>= {2 / fs:g} s)")
+    if force:
+        return rpm, duration, fs, crack, eccentricity, noise_std, seed
     if duration * fs > MAX_SAMPLES:
         raise ParameterError("duration", duration,
                              f"duration x fs must not exceed {MAX_SAMPLES:.0e} samples "
-                             f"(<= {MAX_SAMPLES / fs:g} s at fs = {fs:g} Hz; split longer runs)")
-    steps = (duration + params.solver.settle_time) * fs * max(
-        1, math.ceil(1.0 / (fs * params.solver.max_step) - 1e-9))
+                             f"(<= {MAX_SAMPLES / fs:g} s at fs = {fs:g} Hz; split longer runs, "
+                             "or force=True / --force)")
+    steps = run_size(params, duration, fs)["steps"]
     if steps > MAX_STEPS:
-        raise ParameterError("solver.max_step", params.solver.max_step,
-                             f"gives {steps:.3g} solver steps; at most {MAX_STEPS:.0e} "
-                             "(raise max_step or shorten the run)")
+        raise ParameterError("duration", duration,
+                             f"gives {steps:.3g} solver steps (solver.max_step = "
+                             f"{params.solver.max_step:g} s); at most {MAX_STEPS:.0e} "
+                             "(shorten the run, raise solver.max_step, or force=True / --force)")
     return rpm, duration, fs, crack, eccentricity, noise_std, seed
 
 
@@ -153,15 +170,19 @@ def prepare(
     crack: float = 0.0,
     eccentricity: float = 1e-6,
     mill_forces: MillForces | None = None,
+    force: bool = False,
 ) -> GearboxProblem:
-    """Validate the inputs and build the Newmark problem of :func:`simulate`."""
+    """Validate the inputs and build the Newmark problem of :func:`simulate`.
+
+    ``force`` lifts the size limits :data:`MAX_SAMPLES` and :data:`MAX_STEPS`.
+    """
     p = GearboxParams() if params is None else params
     if not isinstance(p, GearboxParams):
         raise ParameterError("params", type(p).__name__, "must be a GearboxParams")
     if mill_forces is not None and not isinstance(mill_forces, MillForces):
         raise ParameterError("mill_forces", type(mill_forces).__name__, "must be a MillForces")
     rpm, duration, fs, crack, eccentricity, _, _ = _validate(
-        rpm, duration, fs, crack, eccentricity, 0.0, 0, p)
+        rpm, duration, fs, crack, eccentricity, 0.0, 0, p, force)
     sp = p.solver
     model = assemble(p)
     f_in, f_out = rotation_frequencies(model, rpm)
@@ -265,6 +286,7 @@ def simulate(
     noise_std: float = 0.0,
     seed: int = 0,
     progress: bool = False,
+    force: bool = False,
 ) -> GearboxResponse:
     """Simulate the gearbox (Eq. 18) and return displacements and accelerations.
 
@@ -294,14 +316,17 @@ def simulate(
         Seed of the noise generator.
     progress : bool
         Show a progress bar on stderr.
+    force : bool
+        Run even beyond :data:`MAX_SAMPLES` output samples or
+        :data:`MAX_STEPS` solver steps (memory: :func:`run_size`).
     """
     p = GearboxParams() if params is None else params
     if not isinstance(p, GearboxParams):
         raise ParameterError("params", type(p).__name__, "must be a GearboxParams")
     rpm, duration, fs, crack, eccentricity, noise_std, seed = _validate(
-        rpm, duration, fs, crack, eccentricity, noise_std, seed, p)
+        rpm, duration, fs, crack, eccentricity, noise_std, seed, p, force)
     prob = prepare(p, rpm=rpm, duration=duration, fs=fs, crack=crack,
-                   eccentricity=eccentricity, mill_forces=mill_forces)
+                   eccentricity=eccentricity, mill_forces=mill_forces, force=force)
     model, sub, n_settle, n_out = prob.model, prob.substeps, prob.n_settle, prob.n_out
     nsteps = prob.loads.shape[0]
     bar = None

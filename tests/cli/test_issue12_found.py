@@ -388,3 +388,18 @@ def test_negative_number_after_a_flag_is_its_value(capsys, tmp_path):
     rc, _, err = run(capsys, "simulate", "--eccentricity", "-1e-6", "--out",
                      tmp_path / "s.npz")
     assert rc == 2 and "invalid --eccentricity = -1e-06" in err and "[0, 0.001] m" in err
+
+
+def test_gearbox_size_limit_and_force(capsys, tmp_path, monkeypatch):
+    rc, _, err = run(capsys, "simulate", "--duration", 300, "--fs", 20000,
+                     "--out", tmp_path / "big.npz")
+    assert rc == 2 and "invalid --duration" in err and "--force" in err
+    assert "6e+06 samples" in err  # the estimate is printed before the refusal
+    import importlib
+
+    gsim = importlib.import_module("gearvib.model.simulate")  # the module, not the function
+    monkeypatch.setattr(gsim, "MAX_SAMPLES", 100)  # 0.05 s at 10 kHz = 500 samples
+    argv = ["simulate", "--duration", 0.05, "--fs", 10000, "--out", tmp_path / "s.npz"]
+    assert run(capsys, *argv)[0] == 2
+    assert run(capsys, *argv, "--force")[0] == 0
+    assert load_signals(tmp_path / "s.npz").time.size == 500
