@@ -317,14 +317,8 @@ def render_markdown(rep: ChainReport) -> str:
         "| quantity | value |",
         "|---|---|",
     ]
-    units = {"dt": "s", "force_mean": "N", "force_rms": "N", "force_peak": "N",
-             "force_x_std": "N", "force_y_std": "N", "caf": "N", "power": "W",
-             "drop_height": "m", "shoulder_angle": "deg", "toe_angle": "deg",
-             "wall_seconds": "s", "particle_steps_per_s": "1/s", "omega": "rad/s",
-             "critical_speed": "rad/s", "force_x_mean": "N", "force_y_mean": "N",
-             "torque_mean": "N·m", "com_angle": "deg", "charge_weight": "N",
-             "duration": "s", "drop_height_p95": "m", "n_balls": "count",
-             "n_flights": "count", "seed": "-"}
+    from gearvib.mill.result import SUMMARY_UNITS as units
+
     for k, v in m.items():
         if isinstance(v, int | float) and not isinstance(v, bool):
             lines.append(f"| {k} [{units.get(k, '-')}] | {v:.6g} |")

@@ -234,7 +234,10 @@ def run(args: argparse.Namespace) -> int:
         result.save(args.result)
     if args.vtk is not None:
         result.export_vtk(args.vtk)
+    from gearvib.mill.result import SUMMARY_UNITS
+
     summary = result.summary()
+    summary["units"] = {k: SUMMARY_UNITS.get(k, "-") for k in summary}
     summary["out"] = str(out)
     if args.json:
         common.emit_json(summary)

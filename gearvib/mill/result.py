@@ -70,6 +70,17 @@ def _empty(shape: tuple[int, ...]) -> np.ndarray:
     return np.zeros(shape)
 
 
+#: unit of every key of :meth:`MillResult.summary` ("-": dimensionless, "count": a number of)
+SUMMARY_UNITS: dict[str, str] = {
+    "n_balls": "count", "dt": "s", "force_mean": "N", "force_rms": "N", "force_peak": "N",
+    "force_x_std": "N", "force_y_std": "N", "caf": "N", "power": "W", "drop_height": "m",
+    "shoulder_angle": "deg", "toe_angle": "deg", "wall_seconds": "s",
+    "particle_steps_per_s": "1/s", "engine": "-", "omega": "rad/s", "critical_speed": "rad/s",
+    "force_x_mean": "N", "force_y_mean": "N", "torque_mean": "N·m", "com_angle": "deg",
+    "charge_weight": "N", "n_flights": "count", "drop_height_p95": "m", "duration": "s",
+    "seed": "-",
+}
+
 @dataclass(frozen=True)
 class MillResult:
     """Recorded output of one mill run.
@@ -305,7 +316,10 @@ class MillResult:
         return float(self.n_balls) * float(self.n_steps) / self.wall_seconds
 
     def summary(self) -> dict[str, Any]:
-        """The scalar indicators (keys of :data:`SUMMARY_KEYS` and a few more), SI units."""
+        """The scalar indicators (keys of :data:`SUMMARY_KEYS` and a few more), SI units.
+
+        The unit of every key: :data:`SUMMARY_UNITS`.
+        """
         fm = self.force_magnitude
         out: dict[str, Any] = {
             "n_balls": int(self.n_balls),

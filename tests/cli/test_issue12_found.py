@@ -403,3 +403,12 @@ def test_gearbox_size_limit_and_force(capsys, tmp_path, monkeypatch):
     assert run(capsys, *argv)[0] == 2
     assert run(capsys, *argv, "--force")[0] == 0
     assert load_signals(tmp_path / "s.npz").time.size == 500
+
+
+def test_mill_json_gives_every_key_its_unit(capsys, tmp_path):
+    rc, out, err = run(capsys, "mill", *MILL_FAST, "--duration", 0.05, "--out",
+                       tmp_path / "f.npz", "--json")
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert set(obj) - {"units", "out"} <= set(obj["units"])
+    assert obj["units"]["power"] == "W" and obj["units"]["drop_height_p95"] == "m"
