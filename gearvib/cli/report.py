@@ -44,6 +44,8 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--noise-std", dest="noise", type=float, action=_DeprecatedAlias,
                    metavar="STD", help="deprecated alias of --noise")
     common.add_seed(p)
+    p.add_argument("--force", action="store_true",
+                   help="run the mill even beyond its size limits (see gearvib mill --help)")
     common.add_config(p)
     p.add_argument("--out", metavar="DIR", default="report",
                    help="folder for every product and report.md (default: report)")
@@ -57,11 +59,16 @@ FLAGS = {"fill": "--fill", "speed": "--speed", "ball_diameter": "--ball-diameter
 
 
 def run(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from gearvib.cli.mill import check_run_size
     from gearvib.config import load_config, section_from_config
-    from gearvib.io import check_output_folder
+    from gearvib.io import check_output_path
+    from gearvib.mill.settings import RunSettings
     from gearvib.report import ChainSettings, run_chain
 
-    check_output_folder(args.out, flag="--out")
+    check_output_path(args.out, flag="--out", directory=True,
+                      inputs=[("--config", args.config)])
     cfg = load_config(args.config)
     settings = ChainSettings(fill=args.fill, speed=args.speed, ball_diameter=args.ball_diameter,
                              engine=args.engine, duration=args.duration, rpm=args.rpm,
@@ -70,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
                              seed=args.seed)
     scene = section_from_config("mill", cfg)
     gearbox = section_from_config("gearbox", cfg)
+    sized = dataclasses.replace(scene, operating=dataclasses.replace(
+        scene.operating, fill=settings.fill, speed=settings.speed,
+        ball_diameter=settings.ball_diameter))
+    check_run_size(sized, RunSettings(duration=settings.duration, seed=settings.seed),
+                   args.force)
     rep = run_chain(args.out, settings, scene=scene, gearbox=gearbox,
                     progress=not args.json,
                     log=lambda m: common.info(m, quiet=args.json))

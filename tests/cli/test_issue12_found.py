@@ -412,3 +412,9 @@ def test_mill_json_gives_every_key_its_unit(capsys, tmp_path):
     obj = json.loads(out)
     assert set(obj) - {"units", "out"} <= set(obj["units"])
     assert obj["units"]["power"] == "W" and obj["units"]["drop_height_p95"] == "m"
+
+
+def test_report_refuses_tiny_balls_before_any_work(capsys, tmp_path):
+    rc, _, err = run(capsys, "report", "--ball-diameter", 0.002, "--out", tmp_path / "r")
+    assert rc == 2 and "invalid --ball-diameter" in err and "--force" in err
+    assert not (tmp_path / "r").exists()  # nothing created either
