@@ -388,3 +388,33 @@ def test_negative_number_after_a_flag_is_its_value(capsys, tmp_path):
     rc, _, err = run(capsys, "simulate", "--eccentricity", "-1e-6", "--out",
                      tmp_path / "s.npz")
     assert rc == 2 and "invalid --eccentricity = -1e-06" in err and "[0, 0.001] m" in err
+
+
+def test_gearbox_size_limit_and_force(capsys, tmp_path, monkeypatch):
+    rc, _, err = run(capsys, "simulate", "--duration", 300, "--fs", 20000,
+                     "--out", tmp_path / "big.npz")
+    assert rc == 2 and "invalid --duration" in err and "--force" in err
+    assert "6e+06 samples" in err  # the estimate is printed before the refusal
+    import importlib
+
+    gsim = importlib.import_module("gearvib.model.simulate")  # the module, not the function
+    monkeypatch.setattr(gsim, "MAX_SAMPLES", 100)  # 0.05 s at 10 kHz = 500 samples
+    argv = ["simulate", "--duration", 0.05, "--fs", 10000, "--out", tmp_path / "s.npz"]
+    assert run(capsys, *argv)[0] == 2
+    assert run(capsys, *argv, "--force")[0] == 0
+    assert load_signals(tmp_path / "s.npz").time.size == 500
+
+
+def test_mill_json_gives_every_key_its_unit(capsys, tmp_path):
+    rc, out, err = run(capsys, "mill", *MILL_FAST, "--duration", 0.05, "--out",
+                       tmp_path / "f.npz", "--json")
+    assert rc == 0, err
+    obj = json.loads(out)
+    assert set(obj) - {"units", "out"} <= set(obj["units"])
+    assert obj["units"]["power"] == "W" and obj["units"]["drop_height_p95"] == "m"
+
+
+def test_report_refuses_tiny_balls_before_any_work(capsys, tmp_path):
+    rc, _, err = run(capsys, "report", "--ball-diameter", 0.002, "--out", tmp_path / "r")
+    assert rc == 2 and "invalid --ball-diameter" in err and "--force" in err
+    assert not (tmp_path / "r").exists()  # nothing created either
