@@ -1,5 +1,6 @@
 # gearvib — the two commands a new user types (see README.md):
-#   make run    create .venv, install, run the main end-to-end job, write report/
+#   make run    create .venv, install, generate the quick paper design, classify, print
+#               Tables 6-8 and write report/ (Markdown + HTML)
 #   make test   install what the tests need (Yade too, where apt is available) and run pytest
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
@@ -18,7 +19,7 @@ install: $(STAMP)
 
 run: $(STAMP)
 	$(VENV)/bin/gearvib report --out report --engine embedded
-	@echo "report written to report/report.md"
+	@echo "report written to report/report.md and report/report.html"
 
 yade:
 	bash tools/install_yade.sh
@@ -26,7 +27,7 @@ yade:
 # where the yade package is installed the Yade tests must run: GEARVIB_REQUIRE_YADE=1
 # turns "Yade not usable" from a skip into a failure
 test: $(STAMP) yade
-	GEARVIB_REQUIRE_YADE=$$(test -x /usr/bin/yade && echo 1 || echo 0) $(PY) -m pytest -q
+	GEARVIB_REQUIRE_YADE=$$(test -x /usr/bin/yade && echo 1 || echo 0) $(PY) -m pytest -q -p no:logging --doctest-modules gearvib tests
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
