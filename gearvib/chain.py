@@ -305,12 +305,15 @@ def _torque(case: GearboxCase, forces: MillForces | None) -> float:
 
 
 def gearbox_stage(case: GearboxCase, forces: MillForces | None, *, crack: float | None = None,
-                  progress: bool = False) -> tuple[np.ndarray, dict[str, Any]]:
+                  progress: bool = False, cache: StageCache | None = None,
+                  forces_key: str = "") -> tuple[np.ndarray, dict[str, Any]]:
     """Noise-free accelerations of ``case.channels`` for one gearbox run.
 
     With ``forces`` the run is loaded by the mill record (torque per
     ``gearbox.loads.mill_torque``); without, by the constant resistive torque
-    of :attr:`GearboxCase.torque`. ``crack`` overrides ``case.crack``.
+    of :attr:`GearboxCase.torque`. ``crack`` overrides ``case.crack``. With a
+    ``cache`` the result is kept by the content hash of everything it depends
+    on (``forces_key`` stands for the record: its mill key).
 
     Returns
     -------
@@ -321,32 +324,44 @@ def gearbox_stage(case: GearboxCase, forces: MillForces | None, *, crack: float 
     """
     from gearvib.model import simulate
 
+    delta = case.crack if crack is None else crack
+    key = ""
+    if cache is not None:
+        key = content_hash("gearbox", case.gearbox, case.rpm, case.fs, case.duration, delta,
+                           case.eccentricity, list(case.channels),
+                           None if forces is not None else _torque(case, None), forces_key)
+        hit = cache.load("gearbox", key)
+        if hit is not None:
+            return hit["acc"], hit["meta"]
     gb = case.gearbox
     if forces is None:
         gb = dataclasses.replace(gb, loads=dataclasses.replace(
             gb.loads, resistive_torque=_torque(case, None)))
-    resp = simulate(gb, rpm=case.rpm, duration=case.duration, fs=case.fs,
-                    crack=case.crack if crack is None else crack,
+    resp = simulate(gb, rpm=case.rpm, duration=case.duration, fs=case.fs, crack=delta,
                     eccentricity=case.eccentricity, mill_forces=forces, noise_std=0.0,
                     seed=0, progress=progress)
     acc = np.stack([np.asarray(resp.channel(c), dtype=float) for c in case.channels])
     if not np.all(np.isfinite(acc)):
         raise EngineError("gearbox response is not finite")
-    return acc, dict(resp.info)
+    info = plain({k: v for k, v in resp.info.items() if k != "node_z_m"}, nan_to_none=True)
+    if cache is not None:
+        cache.store("gearbox", key, {"acc": acc}, info)
+    return acc, info
 
 
 def components_stage(case: GearboxCase, forces: MillForces | None, *,
-                     progress: bool = False) -> Components:
+                     progress: bool = False, cache: StageCache | None = None) -> Components:
     """The signal of ``case`` and its exact components (module docstring).
 
     Three noise-free gearbox runs (two when δ = 0, one without a record
     *and* without a crack): H, C, F; then ``healthy = H``, ``crack = C - H``,
     ``mill = F - C``, ``noise`` ~ N(0, noise²) seeded by ``noise_seed``,
-    ``signal = F + noise``.
+    ``signal = F + noise``. With a ``cache``, H — the same for every crack
+    level of an operating point — is computed once and reused.
     """
     torque = _torque(case, forces)
     base = dataclasses.replace(case, torque=torque)
-    healthy, info = gearbox_stage(base, None, crack=0.0, progress=progress)
+    healthy, info = gearbox_stage(base, None, crack=0.0, progress=progress, cache=cache)
     cracked = healthy if case.crack == 0.0 else gearbox_stage(base, None, progress=progress)[0]
     if forces is None:
         full = cracked
@@ -355,7 +370,7 @@ def components_stage(case: GearboxCase, forces: MillForces | None, *,
     rng = np.random.default_rng(case.noise_seed)
     noise = (rng.normal(0.0, case.noise, size=healthy.shape) if case.noise > 0.0
              else np.zeros_like(healthy))
-    info = {k: v for k, v in info.items() if k != "node_z_m"}
+    info = dict(info)
     info["no_mill_torque_n_m"] = torque
     return Components(channels=tuple(case.channels), fs=float(case.fs), healthy=healthy,
                       crack=cracked - healthy, mill=full - cracked, noise=noise,

@@ -98,7 +98,7 @@ def case_task(case: Case, root: str, mill: dict[str, Any] | None, quick: bool) -
             forces = mill["forces"]
         t0 = time.perf_counter()
         try:
-            comp = components_stage(case.gearbox, forces)
+            comp = components_stage(case.gearbox, forces, cache=StageCache(Path(root) / "cache"))
         except (EngineError, ParameterError, FloatingPointError, np.linalg.LinAlgError) as exc:
             row.update(status="failed", error=f"gearbox: {exc}",
                        gearbox_wall_s=time.perf_counter() - t0)

@@ -104,10 +104,13 @@ def test_components_are_the_exact_ground_truth(tmp_path, tiny_mill):
         # the measurement noise is what the manifest says: N(0, noise^2)
         assert np.std(c["noise"]) == pytest.approx(r["noise"], rel=0.05)
         assert abs(np.mean(c["noise"])) < 5 * r["noise"] / np.sqrt(c["noise"].size)
-    # the healthy response does not depend on the crack level (same operating point)
+    # the healthy response does not depend on the crack level (same operating point):
+    # it is one cached gearbox run per operating point, shared by its crack levels
     for _, g in done.groupby("op_id"):
         h = [ds.components(cid)["healthy"] for cid in g["case_id"]]
         np.testing.assert_array_equal(h[0], h[1])
+    assert len(list((out / "cache" / "gearbox").glob("*.npz"))) == done["op_id"].nunique()
+    assert len(list((out / "cache" / "mill").glob("*.npz"))) == done["op_id"].nunique()
 
 
 def test_mill_component_is_zero_without_a_mill_and_linear_in_the_forces():
