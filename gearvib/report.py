@@ -142,7 +142,9 @@ def _check_record_length(design: Any) -> None:
 
 
 def _dataset_dir(res: ReportResult, design: Any) -> Path:
-    return res.out / "datasets" / (design.name + ("-quick" if design.quick else ""))
+    """``OUT/datasets/<name>[-quick]-<design hash>``: an edited design never meets an old one."""
+    return res.out / "datasets" / (design.name + ("-quick" if design.quick else "")
+                                   + "-" + design.design_hash[:8])
 
 
 def _datasets(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:

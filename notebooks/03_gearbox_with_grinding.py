@@ -17,7 +17,7 @@
 #
 # The paper's design (`datasets/paper.toml`: Table 1 × crack 0/15/30/45 %, 48 signals) is
 # generated once (`gearvib dataset generate`, here through the Python API; `make run`
-# leaves it in `report/datasets/paper-quick`), every case is labelled from its stored
+# leaves it in `report/datasets/paper-quick-<hash>`), every case is labelled from its stored
 # exact components by the oracle (`docs/classify.md`), and Tables 6-8 are printed beside
 # the paper's. `GEARVIB_NOTEBOOK_QUICK=1` (the test suite) uses a tiny design instead.
 
@@ -56,7 +56,7 @@ if QUICK:
     folder = Path(tempfile.mkdtemp()) / "ds"
 else:
     design = gds.load_design(ROOT / "datasets" / "paper.toml", quick=True)
-    folder = ROOT / "report" / "datasets" / "paper-quick"
+    folder = ROOT / "report" / "datasets" / f"paper-quick-{design.design_hash[:8]}"
 summary = gds.generate(design, folder, workers=2, progress=False)
 ds = gds.open(folder)
 {k: summary[k] for k in ("n_cases", "n_complete", "n_failed", "mill_hit_rate")}

@@ -284,11 +284,22 @@ def _build_case(where: _Where, values: dict[str, Any], seed: int,
 
 def _check_gearbox(where: _Where, case: Case) -> None:
     """Everything the gearbox checks, before any work (fs vs Gmf, step counts …)."""
-    from gearvib.model.simulate import _validate
+    import math
+
+    from gearvib.model.registry import check_waveforms
+    from gearvib.model.simulate import _validate, resolve_crack
 
     g = case.gearbox
+    p = g.gearbox
     try:
-        _validate(g.rpm, g.duration, g.fs, g.crack, g.eccentricity, g.noise, 0, g.gearbox)
+        _validate(g.rpm, g.duration, g.fs, g.crack, g.eccentricity, g.noise, 0, p)
+        # the crack's range depends on the tooth model (deepest crack of the geometry);
+        # the nominal mesh load stands in for the record's (it only matters with tip relief)
+        alpha = math.radians(p.mesh.pressure_angle_deg)
+        load = p.loads.resistive_torque / (p.mesh.module * p.output_gear.teeth
+                                           * math.cos(alpha) / 2.0)
+        delta, _ = resolve_crack(p, g.crack, None, load)
+        check_waveforms(p, user_table=False, crack=delta > 0.0)
     except ParameterError as exc:
         raise where.error(exc.name, exc.value, exc.valid) from None
 
@@ -389,7 +400,7 @@ def parse_design(text: str, *, path: Path | None = None, quick: bool = False,
     checked: set[str] = set()
     for cid in order:
         g = cases[cid].gearbox
-        key = content_hash(g.gearbox, g.rpm, g.fs, g.duration, version=False)
+        key = content_hash(g.gearbox, g.rpm, g.fs, g.duration, g.crack, version=False)
         if key not in checked:
             _check_gearbox(where, cases[cid])
             checked.add(key)
