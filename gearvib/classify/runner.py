@@ -65,13 +65,30 @@ def check_channel(ds: Any, channel: str) -> str:
     return channel
 
 
+def mate_teeth(teeth: int) -> int | None:
+    """Teeth of the gear meshing with the cracked one (``teeth`` teeth), from the model's gearbox.
+
+    None when the model's gearbox has no gear of ``teeth`` teeth (or cannot be read).
+    """
+    try:
+        from gearvib.config import section_from_config
+
+        gb = section_from_config("gearbox", {})
+        zi, zo = int(gb.input_gear.teeth), int(gb.output_gear.teeth)
+    except Exception:  # noqa: BLE001 - no model layer: the mate's shaft is simply not removed
+        return None
+    return zo if teeth == zi else zi if teeth == zo else None
+
+
 def _prepared(ds: Any, complete: pd.DataFrame, channel: str, harmonics: int
               ) -> Iterator[tuple[str, OracleInput]]:
     for _, row in complete.iterrows():
         comps = channel_components(ds.components(row["case_id"]), ds.channels, channel)
-        yield str(row["case_id"]), prepare(comps, float(row["fs"]),
-                                           float(row["cracked_rotation_hz"]),
-                                           float(row["mesh_frequency_hz"]), harmonics=harmonics)
+        fc, fm = float(row["cracked_rotation_hz"]), float(row["mesh_frequency_hz"])
+        mate = mate_teeth(int(round(fm / fc)))
+        yield str(row["case_id"]), prepare(
+            comps, float(row["fs"]), fc, fm, harmonics=harmonics,
+            other_rotation_frequency=None if mate is None else fm / mate)
 
 
 def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
@@ -148,15 +165,7 @@ def gear_setup(complete: pd.DataFrame) -> dict[str, Any]:
         raise ParameterError("mesh_frequency_hz", sorted(set(teeth_c)),
                              "must give one cracked-gear tooth count for all cases")
     z = int(teeth_c.iloc[0])
-    mate = None
-    try:
-        from gearvib.config import section_from_config
-
-        gb = section_from_config("gearbox", {})
-        zi, zo = int(gb.input_gear.teeth), int(gb.output_gear.teeth)
-        mate = zo if z == zi else zi if z == zo else None
-    except Exception:  # noqa: BLE001 - no model layer: the mate's shaft is simply not removed
-        mate = None
+    mate = mate_teeth(z)
     return {"fs": float(fs[0]), "teeth": z, "teeth_mate": mate}
 
 

@@ -21,7 +21,7 @@ from gearvib.classify.oracle import (
 )
 from gearvib.errors import ParameterError
 
-from .synth import FC, FM, FS, components
+from .synth import FC, FM, FS, components, impacts, time_axis
 
 CASES = {
     # Gaussian mill + noise, nothing else: E_Mn = 2·0.22·(0.09 + 0.09) = 0.079
@@ -71,14 +71,69 @@ def test_gaussian_mill_makes_no_impulsive_event_at_the_false_alarm_rate():
 
 
 def test_split_puts_isolated_bursts_in_the_impulsive_part():
-    # 6 bursts (A = 8, τ = 5 ms) on a Gaussian mill of σ = 0.1: nearly all the burst energy
-    # 6·64·0.005/4/2 s·2 = 0.48 goes to P_i, the Gaussian part keeps ≈ 2·0.22·(0.01 + 0.01)
-    c = components(seed=3, mill_sigma=0.1, noise_sigma=0.1, impact_times=np.arange(6) * 0.3 + 0.1,
-                   impact_amp=8, tau=5e-3)
+    # 6 bursts (A = 8, τ = 5 ms, 600 Hz: 64 Hz wide, inside the band) on a Gaussian mill of
+    # σ = 0.1: the burst energy 6 · A² τ / 4 over 2 s, doubled for |z|², goes to P_i; the
+    # Gaussian part keeps ≈ 2 · 0.22 · (0.1² + 0.1²), less the π/(2R) of the mill's share that
+    # the median over R = 16 revolutions removes (step 0)
+    c = components(seed=3, mill_sigma=0.1, noise_sigma=0.1)
+    t = time_axis()
+    times = np.array([0.1, 0.43, 0.71, 1.05, 1.38, 1.77])
+    c["mill"] = c["mill"] + impacts(t, times, np.full(6, 8.0), tau=5e-3)
+    del c["signal"]
     r = oracle_label(c, FS, FC, FM)
-    assert r.energy["P_i"] == pytest.approx(6 * 64 * 0.005 / 4 / 2.0 * 2, rel=0.25)
-    assert r.energy["M_n"] == pytest.approx(2 * 0.22 * 0.02, rel=0.25)
+    assert r.energy["P_i"] == pytest.approx(6 * 64 * 0.005 / 4 / 2.0 * 2, rel=0.1)
+    r_revs = int(2.0 * FC)
+    e_gauss = 2 * 0.22 * (0.01 * (1 - np.pi / (2 * r_revs)) + 0.01)
+    # (+ up to 20 %: the band-limited bursts' ringing below the hysteresis level stays there)
+    assert e_gauss * 0.95 < r.energy["M_n"] < e_gauss * 1.2
     assert r.impulsive_fraction < 0.15
+
+
+def test_cyclic_part_of_the_mill_joins_the_carrier():
+    # a mill that also changes the mesh tone (amplitude 5 at f_m: band energy 25, periodic
+    # with the shaft) on a faint Gaussian: without step 0 the tone would be a huge M_n; it
+    # is not noise, so the crack (E_IDC = 0.0134 >> 2 · 0.22 · (0.05² + 0.05²)) prevails
+    c = components(seed=5, delta=0.5, mill_sigma=0.05, noise_sigma=0.05)
+    t = time_axis()
+    c["mill"] = c["mill"] + 5.0 * np.cos(2 * np.pi * FM * t)
+    del c["signal"]
+    r = oracle_label(c, FS, FC, FM, other_rotation_frequency=FM / 59)
+    assert r.label == "IDC"
+    assert r.mill_cyclic_energy == pytest.approx(25.0, rel=0.01)
+    assert r.energy["M_n"] == pytest.approx(2 * 0.22 * 0.005, rel=0.2)
+
+
+def test_load_modulated_cyclic_impulses_in_the_mill_count_as_the_defect():
+    # the mill's contribution holds the crack's impulses modulated by the load (one burst per
+    # revolution at the same angle, amplitude 3 (1 + 0.5 sin(2π r / 7))): the median of
+    # step 0 takes their typical amplitude, the rest recurs at one angle in most of the 16
+    # revolutions (chance occupancy of an angle ≈ 0): cyclic, so IDC, not P_i
+    c = components(seed=6, mill_sigma=0.05, noise_sigma=0.05)
+    t = time_axis()
+    r = np.arange(17)
+    times = 0.03 + r / FC
+    c["mill"] = c["mill"] + impacts(t, times, 3.0 * (1 + 0.5 * np.sin(2 * np.pi * r / 7)))
+    del c["signal"]
+    res = oracle_label(c, FS, FC, FM)
+    assert res.cyclic_fraction > 0
+    assert res.label == "IDC"
+    # the same bursts at random times are non-cyclic impulsive noise
+    c2 = components(seed=6, mill_sigma=0.05, noise_sigma=0.05)
+    rng = np.random.default_rng(7)
+    c2["mill"] = c2["mill"] + impacts(t, np.sort(rng.uniform(0, 2, 17)),
+                                      3.0 * (1 + 0.5 * np.sin(2 * np.pi * r / 7)))
+    del c2["signal"]
+    res2 = oracle_label(c2, FS, FC, FM)
+    assert res2.cyclic_fraction == 0 and res2.label == "P_i"
+
+
+def test_cyclic_count_is_the_binomial_tail():
+    from scipy.stats import binom
+
+    th = OracleThresholds()
+    k = th.cyclic_count(16, 0.05, 600)
+    assert binom.sf(k - 1, 16, 0.05) <= 0.01 / 600 < binom.sf(k - 2, 16, 0.05)
+    assert th.cyclic_count(16, 0.9, 600) == 17  # dense random events: no angle is cyclic
 
 
 def test_hysteresis_mask_by_hand():

@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 from gearvib.classify import runner
+from gearvib.classify.oracle import THRESHOLD_NAMES
 from gearvib.classify.tables import (
     CRACK_LEVELS,
     PAPER_TABLES,
@@ -128,7 +129,7 @@ def test_trend_verdicts():
 def test_sensitivity_cells_equal_changed_labels_with_one_seed_per_cell():
     ds = FakeDataset(seeds=(0,))
     sens = runner.oracle_sensitivity_table(ds).rows
-    assert len(sens) == 10
+    assert len(sens) == 2 * len(THRESHOLD_NAMES)
     # one seed per cell and one table per case: a changed label is a changed cell
     assert (sens["changed_cells"] == sens["n_changed_labels"]).all()
     assert (sens["n_cases"] == 48).all()
