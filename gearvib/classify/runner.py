@@ -81,14 +81,23 @@ def mate_teeth(teeth: int) -> int | None:
 
 
 def _prepared(ds: Any, complete: pd.DataFrame, channel: str, harmonics: int
-              ) -> Iterator[tuple[str, OracleInput]]:
+              ) -> Iterator[tuple[Any, OracleInput | ParameterError]]:
+    """``(case_id, OracleInput)``, or the case's ParameterError (e.g. a record too short)."""
     for _, row in complete.iterrows():
         comps = channel_components(ds.components(row["case_id"]), ds.channels, channel)
         fc, fm = float(row["cracked_rotation_hz"]), float(row["mesh_frequency_hz"])
         mate = mate_teeth(int(round(fm / fc)))
-        yield str(row["case_id"]), prepare(
-            comps, float(row["fs"]), fc, fm, harmonics=harmonics,
-            other_rotation_frequency=None if mate is None else fm / mate)
+        try:
+            inp = prepare(comps, float(row["fs"]), fc, fm, harmonics=harmonics,
+                          other_rotation_frequency=None if mate is None else fm / mate)
+        except ParameterError as exc:
+            yield row["case_id"], exc
+        else:
+            yield row["case_id"], inp
+
+
+def _only_prepared(it: Iterator[tuple[Any, Any]]) -> Iterator[tuple[Any, OracleInput]]:
+    return ((cid, inp) for cid, inp in it if isinstance(inp, OracleInput))
 
 
 def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
@@ -96,16 +105,27 @@ def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
                   progress: Callable[[Any], Any] | None = None) -> pd.DataFrame:
     """The complete cases' manifest rows with the oracle's label and statistics beside each.
 
-    ``progress`` wraps the iterator (e.g. a tqdm bar) if given.
+    A case the oracle cannot label (its record too short for the envelope
+    spectrum, …) gets ``label`` None and the reason in ``error``: its cell
+    stays empty. ``progress`` wraps the iterator (e.g. a tqdm bar) if given.
     """
     check_channel(ds, channel)
     complete, _ = split_manifest(ds)
     it = _prepared(ds, complete, channel, harmonics)
     if progress is not None:
         it = progress(it)
-    rows = {cid: label_prepared(inp, thresholds).as_dict() for cid, inp in it}
-    stats = pd.DataFrame.from_dict(rows, orient="index")
-    return complete.join(stats, on="case_id")
+    labels, errors = {}, {}
+    for cid, inp in it:
+        if isinstance(inp, ParameterError):
+            labels[cid], errors[cid] = {"label": None}, str(inp)
+        else:
+            labels[cid], errors[cid] = label_prepared(inp, thresholds).as_dict(), None
+    out = complete.copy()
+    stats = pd.DataFrame([labels[c] for c in out["case_id"]], index=out.index)
+    out = pd.concat([out, stats], axis=1)
+    out["error"] = [errors[c] for c in out["case_id"]]
+    out["label"] = out["label"].astype(object).where(out["label"].notna(), None)
+    return out
 
 
 @dataclass(frozen=True)
@@ -132,7 +152,8 @@ def oracle_sensitivity_table(ds: Any, *, channel: str = DEFAULT_CHANNEL,
     """How many labels and table cells change when each threshold moves by ±50 %."""
     check_channel(ds, channel)
     complete, _ = split_manifest(ds)
-    res = oracle_sensitivity(_prepared(ds, complete, channel, harmonics), thresholds, factors)
+    res = oracle_sensitivity(_only_prepared(_prepared(ds, complete, channel, harmonics)),
+                             thresholds, factors)
     base_cases = complete.assign(label=complete["case_id"].map(res.base))
     base_tabs = build_tables(base_cases)
     rows = []
@@ -207,6 +228,10 @@ def learned_labels(ds: Any, oracle: pd.DataFrame, kind: str = "blind", *,
     """
     if kind not in LEARNERS:
         raise ParameterError("classifier", kind, "must be one of " + ", ".join(LEARNERS))
+    oracle = oracle[oracle["label"].notna()].reset_index(drop=True)
+    if oracle.empty:
+        raise ParameterError("DATASET", "no case with an oracle label",
+                             "must hold labelled cases to train on")
     setup = gear_setup(oracle)
     pipe = LEARNERS[kind](setup["fs"], teeth=setup["teeth"], teeth_mate=setup["teeth_mate"])
     if features is None:

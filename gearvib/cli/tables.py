@@ -80,12 +80,18 @@ def build_result(ds: Any, *, classifier: str = "oracle", channel: str = "node4_y
     common.info(f"labelling {len(complete)} complete cases ({len(missing)} missing) "
                 f"with the oracle", quiet)
     oracle = runner.oracle_labels(ds, channel=channel)
+    unlabelled = oracle[oracle["label"].isna()]
+    labelled = oracle[oracle["label"].notna()]
+    if labelled.empty:
+        raise ParameterError("DATASET", f"{len(oracle)} complete cases, none labelled",
+                             "must hold a case the oracle can label: "
+                             + str(unlabelled["error"].iloc[0]))
     model = None
     if classifier == "oracle":
         cases = oracle
-        counts = oracle["label"].value_counts()
+        counts = labelled["label"].value_counts()
         clf = {"name": "oracle", "grouped_cv_accuracy": None,
-               "majority_baseline_accuracy": float(counts.iloc[0] / len(oracle)),
+               "majority_baseline_accuracy": float(counts.iloc[0] / len(labelled)),
                "note": "the oracle is the reference; the baseline is the majority label's share"}
         cv_text = ""
     else:
@@ -107,8 +113,10 @@ def build_result(ds: Any, *, classifier: str = "oracle", channel: str = "node4_y
         "channel": channel,
         "n_cases": int(len(complete)),
         "missing_cases": [str(c) for c in missing["case_id"]],
+        "unlabelled_cases": {str(c): str(e) for c, e in
+                             zip(unlabelled["case_id"], unlabelled["error"], strict=True)},
         "oracle_label_counts": {str(k): int(v) for k, v in
-                                oracle["label"].value_counts().items()},
+                                labelled["label"].value_counts().items()},
     }
     lines = [t.format() + "\n" for t in tables.values()]
     lines.append("Trends (paper statement: verdict on our data):")
@@ -120,6 +128,9 @@ def build_result(ds: Any, *, classifier: str = "oracle", channel: str = "node4_y
     if len(missing):
         lines.append(f"\n{len(missing)} cases not complete (not labelled): "
                      + ", ".join(out["missing_cases"]))
+    if len(unlabelled):
+        lines.append(f"\n{len(unlabelled)} complete cases the oracle could not label: "
+                     + "; ".join(f"{c}: {e}" for c, e in out["unlabelled_cases"].items()))
     if sensitivity:
         common.info("oracle threshold sensitivity (±50 %)", quiet)
         sens = runner.oracle_sensitivity_table(ds, channel=channel)

@@ -105,7 +105,7 @@ class FakeDataset:
     channels = CHANNELS
 
     def __init__(self, seeds=(0, 1), drop=(), failed=(), crack_gain: float = 1.5,
-                 duration: float = DURATION, fs: float = FS) -> None:
+                 duration: float = DURATION, fs: float = FS, short=()) -> None:
         rows = []
         for tab, (param, levels) in TABLE_LEVELS.items():
             for lv in levels:
@@ -124,6 +124,7 @@ class FakeDataset:
         m = m[~m["case_id"].isin(drop)].reset_index(drop=True)
         m.loc[m["case_id"].isin(failed), "status"] = "failed"
         self.manifest = m
+        self._short = set(short)  # cases recorded for 0.5 s only
         self._gain = crack_gain
         self._duration = duration
         self._fs = fs
@@ -136,6 +137,6 @@ class FakeDataset:
         rate = impact_rate_of(row["fill"], row["speed"], row["ball_diameter"])
         one = components(delta=self._gain * row["crack"], mill_sigma=0.05, noise_sigma=0.1,
                          impact_rate=rate, impact_amp=2.0, seed=seed, fs=self._fs,
-                         duration=self._duration)
+                         duration=0.5 if case_id in self._short else self._duration)
         other = {k: 0.5 * v for k, v in one.items()}
         return {k: np.vstack([other[k], one[k]]) for k in one}

@@ -80,6 +80,20 @@ def test_a_table_with_no_case_at_all(monkeypatch, tmp_path, capsys):
     assert obj["trends"][2]["verdict"] == "no data"
 
 
+def test_a_case_the_oracle_cannot_label_leaves_its_cell_empty(monkeypatch, tmp_path, capsys):
+    short = "T7-speed=0.3-s0-crack=0.15"  # 0.5 s: too short for the envelope spectrum at f_c
+    ds = FakeDataset(seeds=(0,), short=[short])
+    monkeypatch.setattr(cli_tables, "open_dataset", lambda path: ds)
+    assert main(["tables", str(tmp_path), "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert list(obj["unlabelled_cases"]) == [short]
+    assert "duration" in obj["unlabelled_cases"][short]
+    assert obj["tables"]["7"]["empty"] == ["δ=15% × N_r=0.3C_s"]
+    assert main(["tables", str(tmp_path), "--classifier", "rules", "--splits", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "could not label" in out and short in out
+
+
 def test_bad_input_exit_2(fake, tmp_path, capsys):
     assert main(["tables", str(fake), "--channel", "node9_y"]) == 2
     assert "channel" in capsys.readouterr().err
