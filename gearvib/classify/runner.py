@@ -65,13 +65,39 @@ def check_channel(ds: Any, channel: str) -> str:
     return channel
 
 
+def mate_teeth(teeth: int) -> int | None:
+    """Teeth of the gear meshing with the cracked one (``teeth`` teeth), from the model's gearbox.
+
+    None when the model's gearbox has no gear of ``teeth`` teeth (or cannot be read).
+    """
+    try:
+        from gearvib.config import section_from_config
+
+        gb = section_from_config("gearbox", {})
+        zi, zo = int(gb.input_gear.teeth), int(gb.output_gear.teeth)
+    except Exception:  # noqa: BLE001 - no model layer: the mate's shaft is simply not removed
+        return None
+    return zo if teeth == zi else zi if teeth == zo else None
+
+
 def _prepared(ds: Any, complete: pd.DataFrame, channel: str, harmonics: int
-              ) -> Iterator[tuple[str, OracleInput]]:
+              ) -> Iterator[tuple[Any, OracleInput | ParameterError]]:
+    """``(case_id, OracleInput)``, or the case's ParameterError (e.g. a record too short)."""
     for _, row in complete.iterrows():
         comps = channel_components(ds.components(row["case_id"]), ds.channels, channel)
-        yield str(row["case_id"]), prepare(comps, float(row["fs"]),
-                                           float(row["cracked_rotation_hz"]),
-                                           float(row["mesh_frequency_hz"]), harmonics=harmonics)
+        fc, fm = float(row["cracked_rotation_hz"]), float(row["mesh_frequency_hz"])
+        mate = mate_teeth(int(round(fm / fc)))
+        try:
+            inp = prepare(comps, float(row["fs"]), fc, fm, harmonics=harmonics,
+                          other_rotation_frequency=None if mate is None else fm / mate)
+        except ParameterError as exc:
+            yield row["case_id"], exc
+        else:
+            yield row["case_id"], inp
+
+
+def _only_prepared(it: Iterator[tuple[Any, Any]]) -> Iterator[tuple[Any, OracleInput]]:
+    return ((cid, inp) for cid, inp in it if isinstance(inp, OracleInput))
 
 
 def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
@@ -79,16 +105,27 @@ def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
                   progress: Callable[[Any], Any] | None = None) -> pd.DataFrame:
     """The complete cases' manifest rows with the oracle's label and statistics beside each.
 
-    ``progress`` wraps the iterator (e.g. a tqdm bar) if given.
+    A case the oracle cannot label (its record too short for the envelope
+    spectrum, …) gets ``label`` None and the reason in ``error``: its cell
+    stays empty. ``progress`` wraps the iterator (e.g. a tqdm bar) if given.
     """
     check_channel(ds, channel)
     complete, _ = split_manifest(ds)
     it = _prepared(ds, complete, channel, harmonics)
     if progress is not None:
         it = progress(it)
-    rows = {cid: label_prepared(inp, thresholds).as_dict() for cid, inp in it}
-    stats = pd.DataFrame.from_dict(rows, orient="index")
-    return complete.join(stats, on="case_id")
+    labels, errors = {}, {}
+    for cid, inp in it:
+        if isinstance(inp, ParameterError):
+            labels[cid], errors[cid] = {"label": None}, str(inp)
+        else:
+            labels[cid], errors[cid] = label_prepared(inp, thresholds).as_dict(), None
+    out = complete.copy()
+    stats = pd.DataFrame([labels[c] for c in out["case_id"]], index=out.index)
+    out = pd.concat([out, stats], axis=1)
+    out["error"] = [errors[c] for c in out["case_id"]]
+    out["label"] = out["label"].astype(object).where(out["label"].notna(), None)
+    return out
 
 
 @dataclass(frozen=True)
@@ -115,7 +152,8 @@ def oracle_sensitivity_table(ds: Any, *, channel: str = DEFAULT_CHANNEL,
     """How many labels and table cells change when each threshold moves by ±50 %."""
     check_channel(ds, channel)
     complete, _ = split_manifest(ds)
-    res = oracle_sensitivity(_prepared(ds, complete, channel, harmonics), thresholds, factors)
+    res = oracle_sensitivity(_only_prepared(_prepared(ds, complete, channel, harmonics)),
+                             thresholds, factors)
     base_cases = complete.assign(label=complete["case_id"].map(res.base))
     base_tabs = build_tables(base_cases)
     rows = []
@@ -148,15 +186,7 @@ def gear_setup(complete: pd.DataFrame) -> dict[str, Any]:
         raise ParameterError("mesh_frequency_hz", sorted(set(teeth_c)),
                              "must give one cracked-gear tooth count for all cases")
     z = int(teeth_c.iloc[0])
-    mate = None
-    try:
-        from gearvib.config import section_from_config
-
-        gb = section_from_config("gearbox", {})
-        zi, zo = int(gb.input_gear.teeth), int(gb.output_gear.teeth)
-        mate = zo if z == zi else zi if z == zo else None
-    except Exception:  # noqa: BLE001 - no model layer: the mate's shaft is simply not removed
-        mate = None
+    mate = mate_teeth(z)
     return {"fs": float(fs[0]), "teeth": z, "teeth_mate": mate}
 
 
@@ -198,6 +228,10 @@ def learned_labels(ds: Any, oracle: pd.DataFrame, kind: str = "blind", *,
     """
     if kind not in LEARNERS:
         raise ParameterError("classifier", kind, "must be one of " + ", ".join(LEARNERS))
+    oracle = oracle[oracle["label"].notna()].reset_index(drop=True)
+    if oracle.empty:
+        raise ParameterError("DATASET", "no case with an oracle label",
+                             "must hold labelled cases to train on")
     setup = gear_setup(oracle)
     pipe = LEARNERS[kind](setup["fs"], teeth=setup["teeth"], teeth_mate=setup["teeth_mate"])
     if features is None:
