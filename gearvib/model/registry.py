@@ -49,12 +49,16 @@ class ModelSpec:
         True when the waveform keeps all its harmonics (jumps included).
     description : str
         One line for the CLI help and the docs.
+    needs_healthy : bool
+        Crack models: whether ``function`` uses the healthy series (False:
+        it evaluates the whole cracked mesh itself).
     """
 
     params: tuple[str, ...]
     function: Callable[..., np.ndarray]
     exact: bool
     description: str
+    needs_healthy: bool = True
 
 
 @dataclass(frozen=True)
@@ -295,7 +299,7 @@ def _geometric(model: GearboxModel, t: np.ndarray, window: float, k_healthy: np.
 CRACK_MODELS: dict[str, ModelSpec] = {
     "geometric": ModelSpec(
         params=("crack_angle_deg", "cracked_gear", "crack_phase"), function=_geometric,
-        exact=True,
+        exact=True, needs_healthy=False,
         description="root crack of depth q at angle ν weakening bending + shear of one tooth "
                     "over its engagement (potential-energy mesh model)"),
     "pulse": ModelSpec(

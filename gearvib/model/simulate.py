@@ -101,11 +101,14 @@ def mesh_stiffness_series(
     f_c, z_c = (f_in, p.input_gear.teeth) if d.cracked_gear == "input" else (
         f_out, p.output_gear.teeth)
     name = "potential_energy" if model.mesh_table is not None else "square"
-    k = MESH_STIFFNESS_MODELS[name].function(model, t, window, fm)
     delta, depth = resolve_crack(p, crack, crack_depth, model.mesh_load)
+    crack_fn = CRACK_MODELS[d.crack_model]
+    # a crack model that tabulates the whole mesh (geometric) needs no healthy series
+    k = None if (delta > 0.0 and crack_fn.needs_healthy is False) else \
+        MESH_STIFFNESS_MODELS[name].function(model, t, window, fm)
     if delta > 0.0:
         ctx = CrackContext(delta, depth, f_c, z_c, d.crack_phase)
-        k = CRACK_MODELS[d.crack_model].function(model, t, window, k, ctx)
+        k = crack_fn.function(model, t, window, k, ctx)
     return k
 
 

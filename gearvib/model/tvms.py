@@ -468,6 +468,15 @@ class MeshTable:
             n = np.floor(u / span)
             return n * total + np.interp(u - n * span, grid, cum)
 
+        if w.ndim == 1 and w.size > 2 and abs((w[-1] - w[0]) / (w.size - 1) - window) \
+                <= 1e-9 * window and abs(w[1] - w[0] - window) <= 1e-6 * window:
+            # a uniform grid whose spacing is the window: the windows tile, one
+            # integral at the shared edges (w_0 - window/2 + j window)
+            base = np.floor((w[0] - window / 2.0) / span) * span
+            edges = (w[0] - window / 2.0 - base) + window * np.arange(w.size + 1)
+            n = np.floor(edges / span)
+            part = np.interp(edges - n * span, grid, cum)
+            return (np.diff(n) * total + np.diff(part)) / window
         lo = w - window / 2.0
         base = np.floor(lo / span) * span
         return (integral(w + window / 2.0 - base) - integral(lo - base)) / window

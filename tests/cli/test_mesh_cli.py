@@ -37,8 +37,11 @@ def test_mesh_crack_delta_and_duration(capsys, tmp_path):
 
 
 def test_mesh_square_model_with_a_pulse(capsys):
-    d = _json(capsys, ["mesh", "--json", "--model", "square", "--crack-model", "pulse",
-                       "--crack", "0.3"])
+    from gearvib.model.registry import WaveformWarning
+
+    with pytest.warns(WaveformWarning):  # exact pulse on the 1-harmonic square wave
+        d = _json(capsys, ["mesh", "--json", "--model", "square", "--crack-model", "pulse",
+                           "--crack", "0.3"])
     assert d["max_drop"] == pytest.approx(0.3, rel=1e-12)
     assert d["crack_duration_mesh_periods"] == pytest.approx(1.0, abs=2 / 256)
 

@@ -110,7 +110,7 @@ def test_user_table_and_function():
     k0 = 1.2e8
     const = simulate(duration=0.02, mesh_stiffness=lambda th: np.full_like(th, k0),
                      eccentricity=0.0)
-    assert const.mesh_stiffness == pytest.approx(k0, rel=1e-12)
+    assert const.mesh_stiffness == pytest.approx(k0, rel=1e-9)  # round-off of the integral
     sq = simulate(GearboxParams(mesh=MeshParams(stiffness_model="square", mean_stiffness=k0,
                                                 stiffness_ratio=1.0)),
                   duration=0.02, eccentricity=0.0)
