@@ -1,4 +1,4 @@
-"""Short DEM runs for the evidence table (tools/evidence_table.py), cached on disk.
+"""Short DEM runs (1 s warm-up) for the evidence table (tools/evidence_table.py), cached on disk.
 
 One forces file per operating point (F_r, N_r / C_s, D_b), written atomically
 to ``$GEARVIB_EVIDENCE_CACHE`` (default /tmp/gearvib_evidence) and reused.
@@ -13,10 +13,10 @@ import os
 import time
 from pathlib import Path
 
-#: base case and the one-factor extremes of Table 1 (F_r, speed [C_s], D_b [m])
+#: base case and the corners of Table 1 (F_r, speed [C_s], D_b [m])
 BASE = (0.30, 0.6, 0.05)
-POINTS = [BASE, (0.05, 0.6, 0.05), (0.35, 0.6, 0.05), (0.30, 0.3, 0.05), (0.30, 0.9, 0.05),
-          (0.30, 0.6, 0.03), (0.30, 0.6, 0.12)]
+CORNERS = [(f, s, d) for f in (0.05, 0.35) for s in (0.3, 0.9) for d in (0.03, 0.12)]
+POINTS = [BASE, *CORNERS]
 CACHE = Path(os.environ.get("GEARVIB_EVIDENCE_CACHE", "/tmp/gearvib_evidence"))
 
 
