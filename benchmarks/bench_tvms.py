@@ -7,7 +7,8 @@
   this tree's defaults (PE mesh + geometric crack) against the same call
   on the tree named by ``--baseline`` (default /work/main: today's main, the
   1-harmonic square wave with the rectangular pulse), each in a fresh process
-  after a warm-up run, best of ``--repeats``: goal within 20 %.
+  after a warm-up run, best of 2 runs x ``--repeats`` alternating processes: goal
+  within 20 %.
 
 Run: ``python benchmarks/bench_tvms.py [--baseline DIR] [--repeats 3]``
 """
@@ -62,8 +63,11 @@ def main() -> None:
         best = min(best, time.perf_counter() - t0)
     print(f"PE stiffness, one revolution ({tab.cells.size} cells, cracked): {best:.3f} s "
           f"(goal < 1 s)")
-    new = time_simulate(HERE, a.repeats)
-    old = time_simulate(Path(a.baseline), a.repeats)
+    # alternate the two trees so that a change of the machine's load hits both
+    new = old = float("inf")
+    for _ in range(a.repeats):
+        new = min(new, time_simulate(HERE, 2))
+        old = min(old, time_simulate(Path(a.baseline), 2))
     print(f"simulate 2 s @ 20 kHz, crack 0.3: this tree {new:.3f} s, baseline {a.baseline} "
           f"{old:.3f} s -> ratio {new / old:.3f} (goal <= 1.2)")
 
