@@ -216,3 +216,25 @@ def test_guyan_is_exact_for_static_loads():
     Fx[(n_el // 2) - 1] = 1.0
     dx = np.linalg.solve(Kr[np.ix_(idx, idx)], Fx)
     assert dx[(n_el // 2) - 1] == pytest.approx(L**3 / (48 * EI) + L / (4 * kGA), rel=1e-10)
+
+
+@pytest.mark.parametrize("mass,expected", [(0.0, (277.46, 1011.87)), (2.5, (189.711, 934.049))])
+def test_thirty_elements_match_the_timoshenko_continuum_on_bearings(mass, expected):
+    """Issue 9: the shaft as the gearbox builds it (shaft_matrices, 30 elements) on
+    1e8 N/m bearings at both ends, bare or with 2.5 kg at 0.3 m, against the exact
+    Timoshenko continuum values of the issue (x-plane bending), within 0.05 %."""
+    import scipy.linalg
+
+    from gearvib.model.params import ShaftParams
+    from gearvib.model.shaft_element import shaft_matrices
+
+    M, K, z = shaft_matrices(ShaftParams(n_elements=30))
+    idx = np.arange(0, M.shape[0], 3)  # x DOF of every node
+    M, K = M[np.ix_(idx, idx)].copy(), K[np.ix_(idx, idx)].copy()
+    for end in (int(np.argmin(z)), int(np.argmax(z))):
+        K[end, end] += 1e8
+    if mass:
+        i = int(np.argmin(np.abs(z - 0.3)))
+        M[i, i] += mass
+    f = np.sqrt(np.abs(scipy.linalg.eigh(K, M, eigvals_only=True))) / (2 * np.pi)
+    np.testing.assert_allclose(f[:2], expected, rtol=5e-4)
