@@ -46,7 +46,11 @@ def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     t, x = record()
     pd.DataFrame({"time": t, "accel": x}).to_csv(OUT / "measured_pandas.csv", index=False)
-    savemat(OUT / "measured_savemat.mat", {"acc": x, "fs": FS})
+    v5 = OUT / "measured_savemat.mat"
+    savemat(v5, {"acc": x, "fs": FS})
+    with open(v5, "r+b") as fh:  # a fixed descriptive text instead of the creation date
+        fh.write(b"MATLAB 5.0 MAT-file, Platform: posix, Created by: scipy.io.savemat "
+                 b"(gearvib tools/make_example_data.py)".ljust(116, b" "))
     path = OUT / "measured_v73.mat"
     with h5py.File(path, "w", userblock_size=512) as f:
         for name, value in (("acc", x.reshape(1, -1)), ("fs", np.array([[FS]]))):
