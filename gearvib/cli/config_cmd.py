@@ -34,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = config.load_config(args.config)
     sections = {}
     units: dict[str, str] = {}
+    comments: dict[str, str] = {}
     for name in config.SECTIONS:
         try:
             obj = config.section_from_config(name, cfg)
@@ -42,7 +43,10 @@ def run(args: argparse.Namespace) -> int:
             continue
         sections[name] = config.to_dict(obj)
         units.update(config.field_units(obj, name))
-    sys.stdout.write(config.to_toml(sections, units))
+        notes = getattr(type(obj), "config_comments", None)
+        if notes is not None:
+            comments.update({f"{name}.{k}": v for k, v in notes().items()})
+    sys.stdout.write(config.to_toml(sections, units, comments))
     sys.stdout.write(run_settings_text())
     return 0
 
