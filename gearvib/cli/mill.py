@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
-import os
 from pathlib import Path
 
 from gearvib.cli import common
 from gearvib.errors import ParameterError, check_range
+from gearvib.mill.limits import MAX_BALLS, MAX_MEMORY_FRACTION, check_run_size
 
 COMMAND = "mill"
 HELP = "simulate the ball mill by DEM and write the forces of the balls on the drum"
@@ -89,69 +88,6 @@ def build_inputs(args: argparse.Namespace):
 FLAG_OF = {"duration": "--duration", "warmup": "--warmup", "settle_time": "--settle",
            "output_rate": "--fs", "dt": "--dt", "seed": "--seed", "threads": "--threads",
            "fill": "--fill", "speed": "--speed", "ball_diameter": "--ball-diameter"}
-
-
-#: largest ball count run without --force (the paper's cases have 553 balls, docs/mill.md)
-MAX_BALLS = 200_000
-#: largest share of the physical memory a run may be estimated to need without --force
-MAX_MEMORY_FRACTION = 0.5
-#: working memory per ball of the embedded engine [B]: its system arrays (state, forces,
-#: double-buffered contact lists, cell grid) held 3.5 kB per ball at 8 640 balls
-#: (docs/io.md §4), rounded up
-BYTES_PER_BALL = 4096
-#: bytes per ball and snapshot (positions and velocities, 6 float64) [B]
-BYTES_PER_SNAPSHOT_BALL = 48
-
-
-def run_size(scene, settings) -> dict[str, float]:
-    """Estimated size of a DEM run, before any work: balls, steps, memory [B].
-
-    ``memory_bytes`` = balls × (:data:`BYTES_PER_BALL` + snapshots ×
-    :data:`BYTES_PER_SNAPSHOT_BALL`) + recorded samples × 64 B; an upper
-    estimate of the embedded engine's arrays (Yade's own are of the same
-    order per ball). ``particle_steps`` = balls × time steps of settle,
-    warm-up and record.
-    """
-    from gearvib.mill.integrate import choose_time_step
-
-    n = int(scene.n_balls)
-    dt, _ = choose_time_step(scene, settings)
-    total_time = settings.settle_time + settings.warmup + settings.duration
-    steps = total_time / dt
-    n_snap = settings.duration / settings.snapshot_interval + 1
-    samples = settings.duration * settings.output_rate
-    mem = n * (BYTES_PER_BALL + n_snap * BYTES_PER_SNAPSHOT_BALL) + samples * 64
-    return {"n_balls": n, "time_step_s": dt, "steps": steps, "particle_steps": n * steps,
-            "memory_bytes": mem}
-
-
-def physical_memory() -> float:
-    """Physical memory of this machine [B] (inf where unknown)."""
-    try:
-        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (ValueError, OSError, AttributeError):
-        return math.inf
-
-
-def check_run_size(scene, settings, force: bool) -> dict[str, float]:
-    """Refuse a run beyond :data:`MAX_BALLS` or the memory limit unless ``force``."""
-    size = run_size(scene, settings)
-    if force:
-        return size
-    d = scene.operating.ball_diameter
-    if size["n_balls"] > MAX_BALLS:
-        raise ParameterError("--ball-diameter", d, f"gives {size['n_balls']:,} balls (estimated "
-                             f"{size['memory_bytes'] / 2**30:.3g} GiB, "
-                             f"{size['particle_steps']:.3g} particle-steps); at most "
-                             f"{MAX_BALLS:,} without --force (raise the diameter or lower "
-                             "--fill)")
-    limit = MAX_MEMORY_FRACTION * physical_memory()
-    if size["memory_bytes"] > limit:
-        raise ParameterError("--duration", settings.duration, f"the run is estimated to need "
-                             f"{size['memory_bytes'] / 2**30:.3g} GiB, more than "
-                             f"{MAX_MEMORY_FRACTION:.0%} of this machine's memory "
-                             f"({limit / 2**30:.3g} GiB); shorten it or give --force")
-    return size
 
 
 FLAGS = {**FLAG_OF, "timeout": "--timeout"}

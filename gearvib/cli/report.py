@@ -48,14 +48,14 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from gearvib.errors import ParameterError
+    from gearvib.io import check_output_path
     from gearvib.report import ReportSettings, format_tables, run_report
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ParameterError("--out", str(out), "must be a folder (it is a file)")
+    # a folder (or none yet) where files can be created, checked before any work
+    out = check_output_path(args.out, flag="--out", directory=True,
+                            inputs=[("--design", args.design),
+                                    ("--train-design", args.train_design)])
     if args.workers < 1 or args.workers > 256:
         raise ParameterError("--workers", args.workers, "must be an integer in [1, 256]")
     settings = ReportSettings(design=args.design,

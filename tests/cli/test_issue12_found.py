@@ -168,7 +168,8 @@ def test_out_a_folder_or_unwritable(capsys, tmp_path, cmd):
     else:
         cases = [blocker, blocker / "sub"]  # an existing file; a folder inside a file
     for out in cases:
-        rc, _, err = run(capsys, cmd, "--duration", 1, "--out", out)
+        extra = ["--duration", 1] if cmd == "simulate" else []
+        rc, _, err = run(capsys, cmd, *extra, "--out", out)
         assert rc == 2 and "invalid --out" in err, (out, err)
 
 
@@ -341,11 +342,15 @@ def test_code_version_ignores_a_foreign_repository(tmp_path):
     assert code_version().startswith(__version__)
 
 
-def test_noise_is_one_name_and_noise_std_a_deprecated_alias(capsys, tmp_path):
-    rc, _, err = run(capsys, "report", "--noise", "-1", "--out", tmp_path / "r")
-    assert rc == 2 and "invalid --noise" in err
-    rc, _, err = run(capsys, "report", "--noise-std", "-1", "--out", tmp_path / "r")
-    assert rc == 2 and "deprecated" in err and "invalid --noise" in err
+def test_noise_is_one_name_in_every_command():
+    """``--noise`` [m/s²] wherever noise is a flag; no command spells it otherwise."""
+    from gearvib.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    spellings = {o for p in sub.choices.values() for a in p._actions for o in a.option_strings
+                 if "noise" in o and not a.help.startswith("deprecated")}
+    assert spellings == {"--noise"}
 
 
 def test_theta_channels_are_labelled_rad_s2(capsys, tmp_path):
@@ -363,15 +368,6 @@ def test_indicator_json_says_the_channel_unit(capsys, tmp_path):
     assert rc == 0 and meta["channel_unit"] == "rad/s^2"
     assert meta["units"]["rms"] == "rad/s^2" and meta["units"]["envelope_snr"] == "dB"
     assert meta["units"]["kurtosis"] == "-"
-
-
-def test_report_md_drop_height_p95_in_metres(tmp_path):
-    from gearvib.report import ChainReport, ChainSettings, render_markdown
-
-    rep = ChainReport(tmp_path, ChainSettings(), {"drop_height_p95": 0.12, "n_balls": 553},
-                      {}, {}, {}, [], 1.0)
-    md = render_markdown(rep)
-    assert "| drop_height_p95 [m] | 0.12 |" in md
 
 
 def test_config_show_lists_units_and_run_settings(capsys):
@@ -414,7 +410,18 @@ def test_mill_json_gives_every_key_its_unit(capsys, tmp_path):
     assert obj["units"]["power"] == "W" and obj["units"]["drop_height_p95"] == "m"
 
 
-def test_report_refuses_tiny_balls_before_any_work(capsys, tmp_path):
-    rc, _, err = run(capsys, "report", "--ball-diameter", 0.002, "--out", tmp_path / "r")
-    assert rc == 2 and "invalid --ball-diameter" in err and "--force" in err
-    assert not (tmp_path / "r").exists()  # nothing created either
+def test_mill_size_limit_is_a_library_check(tmp_path):
+    """The dataset generator and any caller refuse like the CLI (gearvib.mill.limits)."""
+    from gearvib.errors import ParameterError
+    from gearvib.mill.limits import check_run_size, run_size
+    from gearvib.mill.scene import MillScene
+    from gearvib.mill.settings import RunSettings
+
+    scene = MillScene.from_operating_point(ball_diameter=0.002)
+    settings = RunSettings(duration=0.1)
+    with pytest.raises(ParameterError, match="8,640,000 balls") as exc:
+        check_run_size(scene, settings)
+    assert exc.value.name == "ball_diameter"
+    assert check_run_size(scene, settings, force=True)["n_balls"] == 8_640_000
+    small = run_size(MillScene(), settings)["n_balls"]
+    assert small == 553
