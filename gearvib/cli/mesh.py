@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from gearvib.cli import common
-from gearvib.errors import ParameterError, check_range
+from gearvib.errors import check_range
 
 COMMAND = "mesh"
 HELP = "mesh stiffness k(θ) over one revolution of the cracked gear (min/max/mean, crack drop)"
@@ -87,8 +87,10 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.errors import check_int
 
     check_int("points", args.points, 16, 65536)
-    if args.plot is not None and Path(args.plot).suffix.lower() != ".png":
-        raise ParameterError("plot", args.plot, "must be a .png file")
+    if args.plot is not None:
+        from gearvib.io import check_output_path
+
+        check_output_path(args.plot, flag="--plot", suffixes=(".png",))
     params = common.apply_gear_geometry(section_from_config("gearbox", load_config(args.config)),
                                         args)
     rep = mesh_report(params, args.crack, args.crack_depth, args.points)

@@ -425,3 +425,10 @@ def test_mill_size_limit_is_a_library_check(tmp_path):
     assert check_run_size(scene, settings, force=True)["n_balls"] == 8_640_000
     small = run_size(MillScene(), settings)["n_balls"]
     assert small == 553
+
+
+def test_mesh_plot_checked_before_work(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    rc, _, err = run(capsys, "mesh", "--plot", blocker / "k.png")
+    assert rc == 2 and "invalid --plot" in err
