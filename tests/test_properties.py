@@ -206,3 +206,34 @@ def test_check_output_path_random_names(folder, name, suffix):
     except (ParameterError, ValueError):  # ValueError: a NUL byte in the name (os refuses)
         return
     assert p.suffix.lower() == ".npz" and not p.is_dir()
+
+
+@SLOWER
+@given(k=ANY_FLOAT, count=st.integers(-3, 40))
+def test_modes_flags(k, count):
+    rc, out, err = cli("modes", f"--mesh-stiffness={k}", "--count", count, "--json")
+    assert rc in (0, 2) and "Traceback" not in err, err
+    if rc == 2:
+        assert "invalid --" in err
+
+
+@settings(max_examples=6, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(width=ANY_FLOAT, depth=ANY_FLOAT)
+def test_mesh_flags(width, depth):
+    rc, _, err = cli("mesh", f"--face-width={width}", f"--crack-depth={depth}", "--json")
+    assert rc in (0, 2) and "Traceback" not in err, err
+
+
+@FAST
+@given(data=st.one_of(st.binary(max_size=400),
+                      st.sampled_from([b"{}", b"[]", b"null", b'{"name": 1}',
+                                       b'{"channels": "x", "cases": 3}'])))
+def test_random_dataset_folders(folder, data):
+    ds = folder / "ds"
+    ds.mkdir(exist_ok=True)
+    (ds / "dataset.json").write_bytes(data)
+    for argv in (["dataset", "info", ds], ["tables", ds]):
+        rc, _, err = cli(*argv)
+        assert rc in (0, 2) and "Traceback" not in err, err
+    assert (ds / "dataset.json").read_bytes() == data

@@ -150,9 +150,13 @@ def read_info(root: Path) -> dict[str, Any]:
                              "must be a folder made by 'gearvib dataset generate' "
                              f"(no {INFO})")
     try:
-        return json.loads(p.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+        info = json.loads(p.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ParameterError("dataset", str(root), f"has an unreadable {INFO} ({exc})") from None
+    if not isinstance(info, dict):
+        raise ParameterError("dataset", str(root), f"its {INFO} must hold a JSON object "
+                             f"(it holds a {type(info).__name__})")
+    return info
 
 
 def write_info(root: Path, info: Mapping[str, Any]) -> None:
