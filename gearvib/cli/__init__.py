@@ -25,7 +25,9 @@ import argparse
 import importlib
 import pkgutil
 import re
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from gearvib import __version__
@@ -109,6 +111,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     flags = getattr(sys.modules.get(args._run.__module__), "FLAGS", {})
+    previous = _exit_on_sigterm()
     try:
         return int(args._run(args) or 0)
     except ParameterError as exc:
@@ -123,6 +126,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _exit_on_sigterm():
+    """Turn SIGTERM (``kill PID``, a batch system's time limit) into SystemExit(143).
+
+    Python's default is to die at once, skipping every ``finally``: a killed
+    ``gearvib mill --engine yade`` then left its Yade process and its
+    ``gearvib-yade-*`` folder behind. As an exception, the clean-ups run.
+    Returns the previous handler (None where signals cannot be set: not
+    the main thread).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):  # noqa: ARG001 - the signal API
+        raise SystemExit(128 + signum)
+
+    return signal.signal(signal.SIGTERM, handler)
 
 
 if __name__ == "__main__":  # python -m gearvib.cli

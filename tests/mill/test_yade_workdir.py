@@ -81,3 +81,47 @@ def test_interrupt_leaves_no_work_folder(fake_yade, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         _run(monkeypatch, SLEEP)
     assert _leftovers(fake_yade) == []
+
+
+DRIVER = """
+import sys, tempfile
+from gearvib.mill import yade
+tempfile.tempdir = sys.argv[1]
+inst = yade.YadeInstallation(python=sys.executable, pythonpath="", launcher=None, version="fake")
+yade.require_yade = lambda: inst
+pid_file = sys.argv[1] + "/yade.pid"
+yade.script_source = lambda: (f"import os, time\\nopen({pid_file!r}, 'w').write(str(os.getpid()))"
+                              "\\ntime.sleep(60)\\n")
+from gearvib.cli import main
+sys.exit(main(["mill", "--engine", "yade", "--ball-diameter", "0.08", "--duration", "0.1",
+               "--warmup", "0", "--settle", "0", "--no-progress",
+               "--out", sys.argv[1] + "/f.npz"]))
+"""
+
+
+def test_sigterm_to_gearvib_leaves_no_work_folder_and_no_yade(tmp_path):
+    """``kill PID`` of a running ``gearvib mill --engine yade``: clean-ups still run."""
+    import os
+    import signal
+    import subprocess
+    import time
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    proc = subprocess.Popen([sys.executable, "-c", DRIVER, str(tmp_path)], env=env,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not _leftovers(tmp_path) and time.monotonic() < deadline:  # Yade has started
+        time.sleep(0.1)
+    assert _leftovers(tmp_path), "the fake Yade never started"
+    pid_file = tmp_path / "yade.pid"
+    while not (pid_file.exists() and pid_file.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    yade_pid = int(pid_file.read_text())
+    proc.send_signal(signal.SIGTERM)
+    rc = proc.wait(timeout=30)
+    assert rc == 128 + signal.SIGTERM, proc.stderr.read()
+    assert _leftovers(tmp_path) == []
+    assert "Traceback" not in proc.stderr.read()
+    time.sleep(0.2)
+    with pytest.raises(ProcessLookupError):  # the (fake) Yade was killed with it
+        os.kill(yade_pid, 0)
