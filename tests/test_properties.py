@@ -157,6 +157,7 @@ def test_simulate_flags(folder, duration, fs, rpm, crack, ecc, noise):
                      f"--crack={crack}", f"--eccentricity={ecc}", f"--noise={noise}",
                      "--out", out)
     assert rc in (0, 2) and "Traceback" not in err, err
+    assert not list(folder.glob(".s.npz.*"))  # never a partial (temporary) file left
 
 
 @FAST

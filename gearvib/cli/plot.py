@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 
 from gearvib.cli import common
@@ -68,6 +69,20 @@ def _refuse_unused(args: argparse.Namespace) -> None:
                                  f"does not apply to --kind {args.kind}: {WHY[args.kind]}")
 
 
+@contextlib.contextmanager
+def _default_frame(args: argparse.Namespace, channel: str, n: int):
+    """A record shorter than the *default* STFT frame is the record's fault, not --nperseg's."""
+    try:
+        yield
+    except ParameterError as exc:
+        if exc.name != "nperseg" or args.nperseg is not None:
+            raise
+        raise ParameterError(f"channel {channel} of {args.file}", f"{n} samples",
+                             f"must hold at least one default STFT frame ({exc.value} "
+                             "samples, ~50 ms); give a smaller --nperseg or a longer "
+                             "record") from None
+
+
 def run(args: argparse.Namespace) -> int:
     import matplotlib
 
@@ -119,12 +134,14 @@ def run(args: argparse.Namespace) -> int:
         fig = ax.figure
         ax.set_title(f"{title}, amplitude spectrum")
     elif args.kind == "spectrogram":
-        res = spectrogram(x, sig.fs, args.nperseg)
+        with _default_frame(args, name, x.size):
+            res = spectrogram(x, sig.fs, args.nperseg)
         ax = res.plot(fmax=args.fmax)
         fig = ax.figure
         ax.set_title(f"{title}, spectrogram")
     else:
-        res = envelope_stft(x, sig.fs, args.band, mesh_frequency=fm, nperseg=args.nperseg)
+        with _default_frame(args, name, x.size):
+            res = envelope_stft(x, sig.fs, args.band, mesh_frequency=fm, nperseg=args.nperseg)
         ax = res.plot(fmax=args.fmax)
         fig = ax.figure
         ax.set_title(f"{title}, {ax.get_title()}")

@@ -432,3 +432,16 @@ def test_mesh_plot_checked_before_work(capsys, tmp_path):
     blocker.write_text("x")
     rc, _, err = run(capsys, "mesh", "--plot", blocker / "k.png")
     assert rc == 2 and "invalid --plot" in err
+
+
+def test_short_record_for_plot_blames_the_record_not_an_untyped_flag(capsys, tmp_path):
+    f = tmp_path / "tiny.npz"
+    t = np.arange(30) / FS
+    np.savez(f, time=t, fs=FS, node4_y=np.sin(1e3 * t))
+    rc, _, err = run(capsys, "plot", f, "--kind", "envelope-stft", "--band", 100, 200,
+                     "--out", tmp_path / "p.png")
+    assert rc == 2 and "channel node4_y of" in err and "30 samples" in err
+    assert "invalid --nperseg" not in err
+    rc, _, err = run(capsys, "plot", f, "--kind", "spectrogram", "--nperseg", 64,
+                     "--out", tmp_path / "p.png")
+    assert rc == 2 and "invalid --nperseg = 64" in err  # typed: then the flag is named
