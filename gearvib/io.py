@@ -737,7 +737,7 @@ def _read_csv(path: Path, flag: str, fs: float | None) -> SignalSet:
                                      "a number [Hz]") from None
             elif c.startswith("meta="):
                 meta = _parse_meta(c[5:], path, flag)
-            elif c.startswith("time"):
+            elif re.fullmatch(r"time(,[^,\s]+)*", c):  # gearvib's own header line
                 names = [s.strip() for s in c.split(",")]
         elif line.strip():
             body_lines.append(line)

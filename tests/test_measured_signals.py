@@ -115,3 +115,13 @@ def test_plot_reads_a_measurement(tmp_path, capsys):
     assert main(["plot", str(DATA / "measured_v73.mat"), "--channel", "acc", "--kind",
                  "spectrum", "--rpm", "500", "--teeth", "66", "--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_comment_lines_of_a_plain_csv_are_skipped(tmp_path):
+    f = tmp_path / "c.csv"
+    t = np.arange(100) / 1e3
+    body = "\n".join(f"{float(a)!r},{float(b)!r}" for a, b in zip(t, np.sin(t), strict=True))
+    f.write_text("# time of measurement: 12:00, sensor 3\n# fs=1000\ntime,accel\n" + body)
+    s = load_signals(f)
+    assert s.fs == pytest.approx(1000.0) and list(s.channels) == ["accel"]
+    np.testing.assert_allclose(s.channel("accel"), np.sin(t), rtol=1e-15)
