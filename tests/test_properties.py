@@ -8,6 +8,7 @@ the file runs in seconds.
 
 import contextlib
 import io
+import json
 import math
 import tempfile
 from pathlib import Path
@@ -238,3 +239,47 @@ def test_random_dataset_folders(folder, data):
         rc, _, err = cli(*argv)
         assert rc in (0, 2) and "Traceback" not in err, err
     assert (ds / "dataset.json").read_bytes() == data
+
+
+NAMES = st.text(alphabet=st.sampled_from("abcdefghXYZ_ 0123456789()[]"), min_size=1,
+                max_size=10).filter(lambda s: s.strip() == s and not s[0].isdigit()
+                                    and s.lower() not in ("t", "time", "fs", "meta")
+                                    and not s.startswith("Unnamed"))
+
+
+@FAST
+@given(names=st.lists(NAMES, min_size=1, max_size=4, unique_by=str.lower),
+       sep=st.sampled_from([",", ";", "\t", "|"]), index=st.booleans(),
+       fs=st.sampled_from([100.0, 1000.0, 25600.0]), n=st.integers(3, 60),
+       seed=st.integers(0, 9))
+def test_pandas_csv_round_trip(folder, names, sep, index, fs, n, seed):
+    """Whatever pandas writes (names, delimiter, index column), the reader gives back."""
+    import pandas as pd
+
+    rng = np.random.default_rng(seed)
+    data = {"time": np.arange(n) / fs}
+    data.update({c: rng.normal(size=n) * 10.0 ** rng.integers(-6, 6) for c in names})
+    f = folder / "rt.csv"
+    pd.DataFrame(data).to_csv(f, sep=sep, index=index)
+    s = load_signals(f)
+    assert s.fs == pytest.approx(fs, rel=1e-9)
+    assert sorted(s.channels) == sorted(names)
+    for c in names:
+        np.testing.assert_array_equal(s.channel(c), data[c])
+
+
+@SLOWER
+@given(rpm=st.floats(100, 5000), teeth=st.integers(8, 120),
+       kind=st.sampled_from(["spectrum", "envelope-stft"]))
+def test_in_range_flags_give_a_result_or_a_named_refusal(folder, good_signal, rpm, teeth, kind):
+    """Within the flags' own ranges a combination may still be refused (a record too
+    short for that speed, a mesh order above the TSA Nyquist order): then by name."""
+    rc, out, err = cli("indicators", good_signal, f"--rpm={rpm}", "--teeth", teeth, "--json")
+    assert rc in (0, 2) and "Traceback" not in err, err
+    if rc == 0:
+        assert json.loads(out)["meta"]["rpm"] == pytest.approx(rpm)
+    else:
+        assert "good.npz" in err or "--teeth" in err or "--rpm" in err, err
+    rc, _, err = cli("plot", good_signal, "--kind", kind, f"--rpm={rpm}", "--teeth", teeth,
+                     "--out", folder / "q.png")
+    assert rc in (0, 2) and "Traceback" not in err, err
