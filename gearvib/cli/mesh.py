@@ -117,7 +117,7 @@ def _plot(rep: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gearvib.io import atomic_path
+    from gearvib.signals._plotting import save_figure
 
     fig, ax = plt.subplots(figsize=(9, 3.5))
     ax.plot(rep["angle_deg"], rep["k_healthy"], lw=0.6, color="0.5", label="healthy")
@@ -128,6 +128,4 @@ def _plot(rep: dict, path: Path) -> None:
     ax.set_ylabel("mesh stiffness [N/m]")
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)  # atomic, with the version in a PNG text chunk

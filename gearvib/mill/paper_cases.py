@@ -88,17 +88,25 @@ def main(argv: list[str] | None = None) -> int:
         ax = r.plot_load_profile(index=-1)
         ax.set_title(f"Fig. {case}: F_r={fr:g}, {sp:g} C_s, D_b={db * 1e3:g} mm, "
                      f"H_f={row['hf']:.2f} m", fontsize=9)
-        ax.figure.savefig(out / f"mill_profile_{case}.png", dpi=90)
+        _save_png(ax.figure, out / f"mill_profile_{case}.png")
         plt.close(ax.figure)
         if case.startswith("7"):
             ax = r.plot_forces()
             ax.set_xlim(0, min(1.0, args.duration))
             ax.set_title(f"Fig. {case}: F_r={fr:g}, 0.3 C_s, 50 mm", fontsize=9)
-            ax.figure.savefig(out / f"mill_forces_{case}.png", dpi=90)
+            _save_png(ax.figure, out / f"mill_forces_{case}.png")
             plt.close(ax.figure)
     if not only:  # the whole table only
         (out / "mill_paper_cases.json").write_text(json.dumps(rows, indent=1))
     return 0
+
+
+def _save_png(fig, path: Path) -> None:
+    """Write ``fig`` atomically as PNG with the gearvib version in its text chunk."""
+    from gearvib.io import atomic_path, png_metadata
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=90, format="png", metadata=png_metadata())
 
 
 if __name__ == "__main__":

@@ -445,3 +445,10 @@ def test_short_record_for_plot_blames_the_record_not_an_untyped_flag(capsys, tmp
     rc, _, err = run(capsys, "plot", f, "--kind", "spectrogram", "--nperseg", 64,
                      "--out", tmp_path / "p.png")
     assert rc == 2 and "invalid --nperseg = 64" in err  # typed: then the flag is named
+
+
+def test_mesh_png_carries_the_version(capsys, tmp_path):
+    png = tmp_path / "k.png"
+    rc, _, err = run(capsys, "mesh", "--plot", png)
+    assert rc == 0, err
+    assert _png_text_chunks(png.read_bytes())["Software"] == f"gearvib {code_version()}"
