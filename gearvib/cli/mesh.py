@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from gearvib.cli import common
-from gearvib.errors import ParameterError, check_range
+from gearvib.errors import check_range
 
 COMMAND = "mesh"
 HELP = "mesh stiffness k(θ) over one revolution of the cracked gear (min/max/mean, crack drop)"
@@ -87,8 +87,10 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.errors import check_int
 
     check_int("points", args.points, 16, 65536)
-    if args.plot is not None and Path(args.plot).suffix.lower() != ".png":
-        raise ParameterError("plot", args.plot, "must be a .png file")
+    if args.plot is not None:
+        from gearvib.io import check_output_path
+
+        check_output_path(args.plot, flag="--plot", suffixes=(".png",))
     params = common.apply_gear_geometry(section_from_config("gearbox", load_config(args.config)),
                                         args)
     rep = mesh_report(params, args.crack, args.crack_depth, args.points)
@@ -115,7 +117,7 @@ def _plot(rep: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gearvib.io import atomic_path
+    from gearvib.signals._plotting import save_figure
 
     fig, ax = plt.subplots(figsize=(9, 3.5))
     ax.plot(rep["angle_deg"], rep["k_healthy"], lw=0.6, color="0.5", label="healthy")
@@ -126,6 +128,4 @@ def _plot(rep: dict, path: Path) -> None:
     ax.set_ylabel("mesh stiffness [N/m]")
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)  # atomic, with the version in a PNG text chunk
