@@ -43,7 +43,7 @@ if QUICK:
         [base]
         ball_diameter = 0.08
         fill = 0.2
-        duration = 0.8
+        duration = 1.0
         [base.run]
         settle_time = 0.3
         warmup = 0.5

@@ -27,7 +27,7 @@ TINY = textwrap.dedent("""\
     [base]
     ball_diameter = 0.08
     fill = 0.2
-    duration = 0.8
+    duration = 1.0
     [base.run]
     settle_time = 0.3
     warmup = 0.5
