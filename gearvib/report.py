@@ -85,6 +85,7 @@ class ReportResult:
     trends: dict[str, list[Any]] = field(default_factory=dict)
     classifiers: dict[str, dict[str, Any]] = field(default_factory=dict)
     figures: dict[str, str] = field(default_factory=dict)
+    sensitivity: list[dict[str, Any]] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -93,7 +94,8 @@ class ReportResult:
             "generation": self.generation,
             "tables": {k: {n: t.as_dict() for n, t in v.items()} for k, v in self.tables.items()},
             "trends": {k: [t.as_dict() for t in v] for k, v in self.trends.items()},
-            "classifiers": self.classifiers, "figures": self.figures, "timings": self.timings,
+            "classifiers": self.classifiers, "figures": self.figures,
+            "sensitivity": self.sensitivity, "timings": self.timings,
         }, nan_to_none=True)
 
 
@@ -118,7 +120,7 @@ def run_report(out: str | Path, settings: ReportSettings | None = None, *,
         _check_record_length(d)
     res = ReportResult(out=Path(out), settings=s)
     res.out.mkdir(parents=True, exist_ok=True)
-    for step in (_datasets, _oracle, _tables, _learned, _figures, _write):
+    for step in (_datasets, _oracle, _tables, _sensitivity, _learned, _figures, _write):
         t0 = time.perf_counter()
         step(res, designs, progress, log)
         res.timings[step.__name__.strip("_")] = time.perf_counter() - t0
@@ -188,6 +190,16 @@ def _tables(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> 
     counts = res.oracle["label"].value_counts()
     res.classifiers["oracle"] = {"name": "oracle", "label_counts": counts.to_dict(),
                                  "majority_share": float(counts.iloc[0] / len(res.oracle))}
+
+
+def _sensitivity(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    """Labels and table cells that change when each oracle threshold moves by ±50 %."""
+    from gearvib.classify import runner
+
+    log("oracle threshold sensitivity (each threshold x 0.5 and x 1.5)")
+    table = runner.oracle_sensitivity_table(_open(res, designs, "paper"),
+                                            channel=res.settings.channel)
+    res.sensitivity = table.rows.drop(columns=["changed_cases"]).to_dict("records")
 
 
 def _learned(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
@@ -392,6 +404,15 @@ def _doc(res: ReportResult) -> Any:
     doc.figure(res.figures["tables"], "Tables 6–8: the paper's cells and ours (✓ agrees)")
     doc.h(2, "The paper's trends, on our data (oracle labels)")
     doc.bullets([t.format() for t in res.trends["oracle"]])
+    doc.h(2, "How much the oracle's thresholds matter")
+    doc.p("Each threshold of the oracle (docs/classify.md §1.4) multiplied by 0.5 and 1.5 in "
+          "turn: the labels of the paper design that change, and the cells of Tables 6, 7, 8 "
+          "whose majority label changes.")
+    doc.table(["threshold", "factor", "labels changed", "of cases", "cells 6", "cells 7",
+               "cells 8", "cells in all"],
+              [[r["threshold"], r["factor"], r["n_changed_labels"], r["n_cases"],
+                r.get("changed_cells_6"), r.get("changed_cells_7"), r.get("changed_cells_8"),
+                r["changed_cells"]] for r in res.sensitivity])
     doc.h(2, "Classifiers")
     oc = res.classifiers["oracle"]
     doc.p(f"Oracle label counts: {oc['label_counts']} (majority share "
