@@ -631,6 +631,17 @@ def _scalar(a: Any, what: str, path: Path, flag: str) -> float:
     return float(arr.reshape(()))
 
 
+def _channel_names(raw: Any) -> list[str] | None:
+    """A file's list of channel names (text array, cell array, comma-separated text)."""
+    if raw is None:
+        return None
+    a = np.atleast_1d(np.asarray(raw, dtype=object)).ravel()
+    if a.size == 1 and isinstance(a[0], str) and "," in a[0]:
+        return [s.strip() for s in a[0].split(",")]
+    out = [str(x).strip() for x in a]
+    return out if all(out) else None
+
+
 def _from_arrays(entries: Mapping[str, Any], path: Path, flag: str, fs: float | None,
                  meta: dict[str, Any]) -> SignalSet:
     """A SignalSet from named arrays (npz/mat): time, fs, every 1-D numeric channel."""
@@ -640,13 +651,24 @@ def _from_arrays(entries: Mapping[str, Any], path: Path, flag: str, fs: float | 
         time = _numeric(np.squeeze(entries[time_key]), time_key, path, flag, SIGNALS_EXPECTED)
         time = np.atleast_1d(time)
     fs_file = _scalar(entries["fs"], "fs", path, flag) if "fs" in entries else None
+    names = _channel_names(entries.get("channels"))
     chans: dict[str, np.ndarray] = {}
     for k, v in entries.items():
-        if k in ("fs", "meta") or k == time_key:
+        if k in ("fs", "meta", "channels") or k == time_key:
             continue
         a = np.squeeze(np.asarray(v))
-        if a.ndim == 1 and a.dtype.kind in "biuf" and a.size >= 2:
+        if a.dtype.kind not in "biuf":
+            continue
+        if a.ndim == 1 and a.size >= 2:
             chans[k] = a.astype(float)
+        elif a.ndim == 2 and time is not None and time.size in a.shape:
+            # a matrix of channels (MATLAB style, e.g. 'gearvib dataset export'): one
+            # channel per column (or row), named by a 'channels' list where it has one
+            cols = a if a.shape[0] == time.size else a.T
+            labels = names if names and len(names) == cols.shape[1] else [
+                str(i + 1) for i in range(cols.shape[1])]
+            for i, lab in enumerate(labels):
+                chans[f"{k}_{lab}"] = cols[:, i].astype(float)
     if not chans:
         raise file_error(flag, path, "it holds no 1-D numeric channel", SIGNALS_EXPECTED)
     lengths = {a.size for a in chans.values()}

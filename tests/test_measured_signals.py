@@ -23,7 +23,7 @@ DATA = Path(__file__).parent / "data"
 
 
 def _cli_json(capsys, *argv):
-    rc = main(["indicators", *argv, "--json"])
+    rc = main(["indicators", *map(str, argv), "--json"])
     cap = capsys.readouterr()
     assert "Traceback" not in cap.err
     return rc, (json.loads(cap.out) if rc == 0 else None), cap.err
@@ -125,3 +125,45 @@ def test_comment_lines_of_a_plain_csv_are_skipped(tmp_path):
     s = load_signals(f)
     assert s.fs == pytest.approx(1000.0) and list(s.channels) == ["accel"]
     np.testing.assert_allclose(s.channel("accel"), np.sin(t), rtol=1e-15)
+
+
+def test_matrix_of_channels_as_dataset_export_writes_it(tmp_path):
+    """savemat of (n_samples x n_channels) matrices with a 'channels' cell array."""
+    from scipy.io import savemat
+
+    rng = np.random.default_rng(7)
+    t = np.arange(500) / 1e3
+    sig = rng.standard_normal((500, 2))
+    f = tmp_path / "case.mat"
+    savemat(f, {"time": t, "fs": 1e3, "channels": np.array(["node4_y", "node5_y"], dtype=object),
+                "signal": sig, "healthy": 0.5 * sig})
+    s = load_signals(f)
+    assert sorted(s.channels) == ["healthy_node4_y", "healthy_node5_y", "signal_node4_y",
+                                  "signal_node5_y"]
+    np.testing.assert_array_equal(s.channel("signal_node5_y"), sig[:, 1])
+    np.savez(tmp_path / "m.npz", time=t, acc=sig.T)  # rows, no names: numbered
+    s = load_signals(tmp_path / "m.npz")
+    np.testing.assert_array_equal(s.channel("acc_2"), sig[:, 1])
+
+
+def test_files_of_gearvib_dataset_export_go_through_indicators(tmp_path, capsys):
+    """Every export format of the dataset command is readable; .mat/.npz bring the speed."""
+    design = tmp_path / "one.toml"
+    design.write_text('name = "one"\nseeds = [0]\n[base]\nengine = "none"\nduration = 0.6\n'
+                      '[[block]]\nsweep = { rpm = [500.0] }\n')
+    ds = tmp_path / "ds"
+    assert main(["dataset", "generate", "--design", str(design), "--out", str(ds),
+                 "--workers", "1", "--no-progress"]) == 0
+    results = {}
+    for fmt in ("mat", "npz", "csv"):
+        assert main(["dataset", "export", str(ds), "--format", fmt,
+                     "--out", str(tmp_path / fmt)]) == 0
+        (f,) = sorted((tmp_path / fmt).iterdir())
+        capsys.readouterr()
+        extra = ["--rpm", "500"] if fmt == "csv" else []  # the CSV export has no meta
+        rc, obj, err = _cli_json(capsys, f, "--channel", "signal_node4_y", *extra)
+        assert rc == 0, err
+        assert obj["meta"]["rpm"] == 500.0 and obj["meta"]["teeth_mate"] == 59
+        results[fmt] = obj
+    assert results["mat"]["kurtosis"] == results["npz"]["kurtosis"]
+    assert results["csv"]["kurtosis"] == pytest.approx(results["npz"]["kurtosis"], rel=1e-9)

@@ -54,8 +54,10 @@ def gear_setup(args: argparse.Namespace, meta: dict[str, Any]) -> dict[str, Any]
 
     The signal file's ``meta.parameters`` (written by ``gearvib simulate``)
     gives ``run.rpm`` and ``gearbox.{input_gear,output_gear}.teeth`` /
-    ``gearbox.defects.cracked_gear``; without them the model's defaults
-    (the paper's 66/59 teeth, crack on the input gear).
+    ``gearbox.defects.cracked_gear``; a file of ``gearvib dataset export``
+    has them flat in ``meta`` (``rpm``, ``teeth``, ``teeth_mate``,
+    ``cracked_gear``); without them the model's defaults (the paper's 66/59
+    teeth, crack on the input gear).
 
     ``--teeth-mate`` defaults to the mating gear of the same source whenever
     ``--teeth`` is not given or equals that source's gear (``--teeth 66`` on
@@ -75,9 +77,13 @@ def gear_setup(args: argparse.Namespace, meta: dict[str, Any]) -> dict[str, Any]
     cfg_mate = int(gb.output_gear.teeth)
     cfg_cracked = gb.defects.cracked_gear
     if not cfg:  # no --config: the file's own parameters come before the defaults
-        cfg_teeth = _get(gb_meta, "input_gear", "teeth") or cfg_teeth
-        cfg_mate = _get(gb_meta, "output_gear", "teeth") or cfg_mate
-        cfg_cracked = _get(gb_meta, "defects", "cracked_gear") or cfg_cracked
+        # gearvib simulate's meta nests them; a 'gearvib dataset export' case row is flat
+        cfg_teeth = (_get(gb_meta, "input_gear", "teeth") or _get(meta, "teeth")
+                     or cfg_teeth)
+        cfg_mate = (_get(gb_meta, "output_gear", "teeth") or _get(meta, "teeth_mate")
+                    or cfg_mate)
+        cfg_cracked = (_get(gb_meta, "defects", "cracked_gear") or _get(meta, "cracked_gear")
+                       or cfg_cracked)
     teeth, mate, cracked = args.teeth, args.teeth_mate, args.cracked
     if teeth is not None:
         teeth = check_int("--teeth", teeth, 1, 10**6)
@@ -86,12 +92,14 @@ def gear_setup(args: argparse.Namespace, meta: dict[str, Any]) -> dict[str, Any]
     if mate is None and (teeth is None or teeth == cfg_teeth):
         mate = cfg_mate
     if teeth is None:
-        teeth = cfg_teeth
+        teeth = check_int("teeth (from --config or the file's meta)", cfg_teeth, 1, 10**6)
+    if mate is not None and args.teeth_mate is None:
+        mate = check_int("teeth_mate (from --config or the file's meta)", mate, 1, 10**6)
     if cracked is None:
         cracked = "mate" if cfg_cracked == "output" else "gear"
     rpm = args.rpm
     if rpm is None:
-        rpm = _get(params, "run", "rpm") or _get(params, "rpm")
+        rpm = _get(params, "run", "rpm") or _get(params, "rpm") or _get(meta, "rpm")
         if rpm is None:
             raise ParameterError("--rpm", None, "is required: the signal file records no "
                                  "shaft speed (give --rpm, the speed of the --teeth gear's "
