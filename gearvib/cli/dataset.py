@@ -27,6 +27,11 @@ dask scheduler and its workers instead of a local cluster.
 """
 
 
+#: names the layers below give parameters -> this command's flags (gearvib.cli.main)
+FLAGS = {"out": "--out", "design": "--design", "scheduler": "--scheduler",
+         "workers": "--workers", "format": "--format", "dataset": "DIR"}
+
+
 def register(p: argparse.ArgumentParser) -> None:
     sub = p.add_subparsers(dest="action", metavar="<action>")
     sub.required = True

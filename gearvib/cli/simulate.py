@@ -68,7 +68,10 @@ def register(p: argparse.ArgumentParser) -> None:
 #: names the layers below give parameters -> the flags of this command
 FLAGS = {"rpm": "--rpm", "duration": "--duration", "fs": "--fs", "crack": "--crack",
          "eccentricity": "--eccentricity", "noise_std": "--noise", "seed": "--seed",
-         "channels": "--channels", "mill_forces": "--mill-forces"}
+         "channels": "--channels", "mill_forces": "--mill-forces",
+         "crack-depth": "--crack-depth", "crack_depth": "--crack-depth",
+         "face-width": "--face-width", "bore": "--bore", "crack-angle": "--crack-angle",
+         "tip-relief": "--tip-relief"}
 
 
 def run(args: argparse.Namespace) -> int:

@@ -397,7 +397,18 @@ def parse_design(text: str, *, path: Path | None = None, quick: bool = False,
                     else:
                         cases[case.case_id] = case
                         order.append(case.case_id)
+    from gearvib.mill.limits import check_run_size
+
     checked: set[str] = set()
+    for cid in order:
+        c = cases[cid]
+        if c.mill.engine != "none" and c.op_id not in checked:
+            try:  # a DEM run too big for the machine is refused before any work
+                check_run_size(c.mill.scene, c.mill.run, force=False)
+            except ParameterError as exc:
+                raise where.error(exc.name, c.values.get(exc.name, exc.value), exc.valid) \
+                    from None
+            checked.add(c.op_id)
     for cid in order:
         g = cases[cid].gearbox
         key = content_hash(g.gearbox, g.rpm, g.fs, g.duration, g.crack, version=False)

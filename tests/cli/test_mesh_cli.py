@@ -60,7 +60,7 @@ def test_bad_input_exit_2_naming_flag_and_range(capsys, tmp_path, cmd, flags, na
     extra = ["--out", str(tmp_path / "s.npz")] if cmd[0] == "simulate" else []
     assert main(cmd + flags + extra) == 2
     err = capsys.readouterr().err
-    assert f"invalid {name}" in err and rng in err
+    assert f"invalid --{name}" in err and rng in err
 
 
 def test_simulate_crack_depth_flag(capsys, tmp_path):

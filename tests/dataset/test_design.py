@@ -93,3 +93,18 @@ def test_invalid_design_names_the_key_and_the_line(tmp_path, capsys, text, key, 
     err = capsys.readouterr().err
     assert key in err and "Traceback" not in err
     assert not out.exists()  # refused before any work
+
+
+def test_a_dem_run_too_big_for_the_machine_is_refused_before_any_work(tmp_path, capsys):
+    """2 mm balls at F_r 30 % would be ~8.6 million balls (hand count below): refused."""
+    import math
+
+    p = tmp_path / "big.toml"
+    p.write_text("[base]\nfill = 0.3\nball_diameter = 0.002\n")
+    drum_volume = math.pi * 0.4**2 * 0.4  # D = 0.8 m, L = 0.4 m (Table 5) [m^3]
+    ball_volume = math.pi / 6 * 0.002**3
+    assert 0.3 * 0.6 * drum_volume / ball_volume > 200_000  # bulk fill x packing
+    assert main(["dataset", "generate", "--design", str(p), "--out", str(tmp_path / "ds")]) == 2
+    err = capsys.readouterr().err
+    assert "ball_diameter" in err and "line 3" in err and "Traceback" not in err
+    assert not (tmp_path / "ds").exists()
