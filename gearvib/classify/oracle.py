@@ -392,6 +392,19 @@ def guard_samples(fs: float, band: tuple[float, float]) -> int:
     return int(math.ceil(seconds * fs))
 
 
+def min_duration(fs: float, rotation_frequency: float, mesh_frequency: float, *,
+                 band: Any = None) -> float:
+    """Shortest record [s] the oracle labels: 6 revolutions of the cracked gear + the guards.
+
+    ``fs``, ``rotation_frequency`` (f_c) and ``mesh_frequency`` [Hz], ``band``
+    [Hz] as :func:`prepare` (0.92 s at 500 rpm, 20 kHz, the default band).
+    """
+    fs = check_fs(fs)
+    fc = check_positive("rotation_frequency", rotation_frequency, "Hz")
+    b = resolve_band(fs, band, check_positive("mesh_frequency", mesh_frequency, "Hz"))
+    return (MIN_FLOOR_BINS + 2) / fc + 2 * guard_samples(fs, b) / fs
+
+
 def robust_synchronous_part(x: Any, fs: float, rotation_frequency: float) -> np.ndarray:
     """Part of ``x`` [m/s²] periodic with a shaft turning at ``rotation_frequency`` [Hz].
 

@@ -183,6 +183,17 @@ def test_sensitivity_counts_changed_labels():
         assert r["n_changed"] == len(r["changed"]) <= r["n_cases"]
 
 
+def test_min_duration_is_the_shortest_accepted_record():
+    from gearvib.classify.oracle import min_duration
+
+    d = min_duration(FS, FC, FM)
+    assert d == pytest.approx(6 / FC + 0.2, abs=2 / FS)  # 6 revolutions + two 0.1 s guards
+    oracle_label(components(seed=0, duration=d + 0.01), FS, FC, FM)
+    with pytest.raises(ParameterError) as e:
+        oracle_label(components(seed=0, duration=d - 0.05), FS, FC, FM)
+    assert e.value.name == "duration"
+
+
 def test_bad_input_raises_before_work():
     c = components(seed=0)
     with pytest.raises(ParameterError) as e:
