@@ -1,87 +1,118 @@
-"""The end-to-end chain (``gearvib report`` / ``make run``) on a tiny mill.
+"""The main job (``gearvib report`` / ``make run``) on a tiny design.
 
-Checks the contracts between the stages (mill -> forces -> gearbox -> signals
--> indicators), that a rerun resumes instead of recomputing, that bad input is
-refused before the mill runs, and one piece of physics that only the whole
-chain shows: the balls' weight on the output shaft (node 8) is carried by the
-shaft, so the mean drum force of the mill record equals the charge weight.
+Checks that the report holds the three tables beside the paper's, names the
+empty cells of a design that does not fill them, writes Markdown, HTML and
+the figures, resumes instead of recomputing, refuses bad input before any
+work — and one piece of physics that only the whole chain shows: the drum
+carries the weight of the charge, so the mean vertical drum force of every
+mill record equals -n m g.
 """
 
-import dataclasses
+from __future__ import annotations
+
 import json
+import textwrap
 import time
 
 import numpy as np
 import pytest
 
 from gearvib.cli import main
-from gearvib.io import load_mill_forces, load_signals
-from gearvib.mill import Drum, MillScene, RunSettings
-from gearvib.report import CASES, ChainSettings, run_chain
 
-G = 9.81
+G = 9.81  # [m/s^2]
+
+TINY = textwrap.dedent("""\
+    name = "tinypaper"
+    seeds = [0]
+    [base]
+    ball_diameter = 0.08
+    fill = 0.2
+    duration = 0.8
+    [base.run]
+    settle_time = 0.3
+    warmup = 0.5
+    [cross]
+    crack = [0.0, 0.45]
+    [[block]]
+    table = "6"
+    sweep = { fill = [0.15, 0.25] }
+    [[block]]
+    table = "7"
+    sweep = { speed = [0.3, 0.9] }
+""")
 
 
 @pytest.fixture(scope="module")
-def chain(tmp_path_factory):
-    out = tmp_path_factory.mktemp("chain")
-    scene = MillScene(drum=Drum(diameter=0.8, length=0.1))
-    settings = ChainSettings(fill=0.2, duration=0.5, fs=10000.0, crack=0.3)
-    run = RunSettings(settle_time=0.3, warmup=1.0)
-    rep = run_chain(out, settings, scene=scene, mill_settings=run, progress=False)
-    return out, scene, settings, run, rep
+def report(tmp_path_factory):
+    d = tmp_path_factory.mktemp("report")
+    design = d / "tiny.toml"
+    design.write_text(TINY)
+    out = d / "out"
+    args = ["report", "--design", str(design), "--no-train", "--full", "--workers", "1",
+            "--out", str(out), "--no-progress"]
+    t0 = time.perf_counter()
+    assert main(args) == 0
+    return out, args, time.perf_counter() - t0
 
 
-def test_every_stage_writes_its_contract(chain):
-    out, scene, settings, _, rep = chain
-    forces = load_mill_forces(out / "forces.npz")
-    assert forces.duration == pytest.approx(settings.duration, rel=0.01)
-    for case in CASES:
-        sig = load_signals(out / f"signals_{case}.npz")
-        assert sig.fs == settings.fs
-        assert {"node4_y", "node5_y"} <= set(sig.channels)
-        assert sig.meta["code_version"]
-        for ch in settings.channels:
-            assert np.isfinite(rep.indicators[case][ch]["kurtosis"])
-            assert (out / f"envelope_stft_{case}_{ch}.png").stat().st_size > 0
-    report = json.loads((out / "report.json").read_text())
-    assert report["settings"]["fill"] == settings.fill
-    assert "## Indicators" in (out / "report.md").read_text()
+def test_report_has_the_three_tables_beside_the_papers(report, capsys):
+    out, _, _ = report
+    md = (out / "report.md").read_text()
+    for n in ("6", "7", "8"):
+        assert f"### Table {n}" in md
+    assert "paper: M_n" in md  # the paper's cells beside ours
+    assert "Empty cells" in md  # Table 8 has no case in this design: said, not failed
+    html = (out / "report.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") and "<table>" in html
+    rep = json.loads((out / "report.json").read_text())
+    for name in rep["figures"].values():
+        assert (out / name).stat().st_size > 1000
+    assert rep["tables"]["oracle"]["8"]["agreement"] == "0/16"
+    assert len(rep["tables"]["oracle"]["8"]["empty"]) == 16
+    assert rep["classifiers"]["blind"]["n_groups"] == 4
 
 
-def test_mean_drum_force_is_the_charge_weight(chain):
+def test_rerun_resumes_without_recomputing(report, capsys):
+    out, args, first = report
+    stores = {p: p.stat().st_mtime_ns for p in (out / "datasets").rglob("zarr.json")}
+    capsys.readouterr()
+    t0 = time.perf_counter()
+    assert main(args) == 0
+    assert "8 already complete, 0 to run" in capsys.readouterr().err
+    assert {p: p.stat().st_mtime_ns for p in (out / "datasets").rglob("zarr.json")} == stores
+    assert time.perf_counter() - t0 < first
+
+
+def test_mean_drum_force_is_the_charge_weight(report):
     """Vertical equilibrium of the charge: the drum carries n·m·g on average."""
-    out, scene, settings, _, _ = chain
-    s = dataclasses.replace(scene, operating=dataclasses.replace(scene.operating,
-                                                                fill=settings.fill))
-    weight = s.n_balls * s.ball_mass * G
-    forces = load_mill_forces(out / "forces.npz")
-    assert np.mean(forces.force_y) == pytest.approx(-weight, rel=0.10)
+    import gearvib.dataset as gds
+    from gearvib.chain import StageCache
+
+    out, _, _ = report
+    ds = gds.open(next((out / "datasets").iterdir()))
+    cache = StageCache(ds.root / "cache")
+    seen = set()
+    for r in ds.complete().to_dict("records"):
+        if r["mill_key"] in seen:
+            continue
+        seen.add(r["mill_key"])
+        case = next(c for c in gds.load_design(ds.root / "design.toml").cases
+                    if c.case_id == r["case_id"])
+        scene = case.mill.scene
+        weight = scene.n_balls * scene.ball_mass * G
+        rec = cache.load("mill", r["mill_key"])
+        assert np.mean(rec["force_y"]) == pytest.approx(-weight, rel=0.10)
+    assert len(seen) == 4
 
 
-def test_rerun_resumes_finished_stages(chain):
-    out, scene, settings, run, _ = chain
-    stamps = {p.name: p.stat().st_mtime_ns for p in out.glob("*.npz")}
-    t0 = time.perf_counter()
-    rep = run_chain(out, settings, scene=scene, mill_settings=run, progress=False)
-    assert set(rep.reused) == {"mill", *CASES}
-    assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.npz")} == stamps
-    assert time.perf_counter() - t0 < rep.wall_seconds + 60  # indicators only
-
-
-def test_changed_crack_recomputes_only_the_gearbox(chain):
-    out, scene, settings, run, _ = chain
-    rep = run_chain(out, dataclasses.replace(settings, crack=0.15), scene=scene,
-                    mill_settings=run, progress=False)
-    assert rep.reused == ["mill", "healthy_mill"]
-
-
-@pytest.mark.parametrize("flag,value,name", [("--fs", "100", "fs"), ("--crack", "1.5", "crack"),
-                                             ("--fill", "0.9", "fill"),
-                                             ("--duration", "-1", "duration")])
-def test_bad_input_exits_2_before_the_mill_runs(tmp_path, capsys, flag, value, name):
-    t0 = time.perf_counter()
-    assert main(["report", "--out", str(tmp_path / "r"), flag, value]) == 2
-    assert time.perf_counter() - t0 < 20
-    assert name in capsys.readouterr().err
-    assert not (tmp_path / "r" / "forces.npz").exists()
+@pytest.mark.parametrize("flags, name", [
+    (["--workers", "0"], "--workers"),
+    (["--design", "nope.toml"], "--design"),
+    (["--channel", "node4_q"], "channel"),
+])
+def test_bad_input_exits_2_before_any_work(tmp_path, capsys, flags, name):
+    out = tmp_path / "r"
+    assert main(["report", "--out", str(out), "--no-train", *flags]) == 2
+    err = capsys.readouterr().err
+    assert name in err and "Traceback" not in err
+    assert not (out / "datasets").exists()

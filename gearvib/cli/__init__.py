@@ -9,7 +9,14 @@ Each sub-command lives in its own module of this package and exposes
 
 Commands are discovered from the package, so adding one never edits this
 file. :class:`gearvib.errors.ParameterError` anywhere becomes a one-line
-message on stderr and exit status 2 (as argparse does for bad flags).
+message on stderr and exit status 2 (as argparse does for bad flags). A
+command module may define ``FLAGS``: the names its layers give parameters
+(``noise_std``) -> the flag the user typed (``--noise``), so that every
+message speaks in flags. A value that came from ``--config`` is named by its
+config key and file instead (:func:`gearvib.config.load_config`).
+
+A negative number after a flag that takes one value (``--eccentricity
+-1e-6``) is read as that value, not as a flag.
 """
 
 from __future__ import annotations
@@ -17,7 +24,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import re
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from gearvib import __version__
@@ -68,24 +78,75 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         mod.register(p)
+        p._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 - see NEGATIVE_NUMBER
         p.set_defaults(_run=mod.run)
     return parser
 
 
+#: what argparse reads as a negative number (a value), not as a flag: any float
+#: spelling, exponent, inf and nan included (argparse's own pattern misses "-1e-6")
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                             re.IGNORECASE)
+
+
+def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
+    """``exc`` named by the flag the user typed (``FLAGS`` of the command), else as it is."""
+    flag = flags.get(exc.name)
+    if flag is None:
+        return exc
+    new = ParameterError(flag, exc.value, exc.valid)
+    new.__cause__ = exc.__cause__
+    return new
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"gearvib: warning: {message}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    import warnings
+
+    warnings.formatwarning = _one_line_warning
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
+    flags = getattr(sys.modules.get(args._run.__module__), "FLAGS", {})
+    previous = _exit_on_sigterm()
     try:
         return int(args._run(args) or 0)
     except ParameterError as exc:
-        print(f"gearvib {args.command}: error: {exc}", file=sys.stderr)
+        print(f"gearvib {args.command}: error: {in_user_terms(exc, flags)}", file=sys.stderr)
         return 2
+    except OSError as exc:  # the file system refused a read or write after the checks
+        print(f"gearvib {args.command}: error: {exc}", file=sys.stderr)
+        return 1
     except EngineError as exc:
         print(f"gearvib {args.command}: engine error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _exit_on_sigterm():
+    """Turn SIGTERM (``kill PID``, a batch system's time limit) into SystemExit(143).
+
+    Python's default is to die at once, skipping every ``finally``: a killed
+    ``gearvib mill --engine yade`` then left its Yade process and its
+    ``gearvib-yade-*`` folder behind. As an exception, the clean-ups run.
+    Returns the previous handler (None where signals cannot be set: not
+    the main thread).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):  # noqa: ARG001 - the signal API
+        raise SystemExit(128 + signum)
+
+    return signal.signal(signal.SIGTERM, handler)
 
 
 if __name__ == "__main__":  # python -m gearvib.cli

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
-from pathlib import Path
 
 from gearvib.cli import common
 from gearvib.errors import ParameterError, check_choice
@@ -21,6 +21,12 @@ Nodes 4 and 5 are the pinion and the wheel; the mill sits on node 8.
 
   gearvib simulate --crack 0.3 --duration 2 --out signals.npz
   gearvib simulate --mill-forces forces.npz --crack 0.3 --duration 3 --out signals.npz
+  gearvib simulate --crack-depth 0.0035 --crack-angle 45 --out signals.npz
+
+--crack δ is the largest relative drop of the mesh stiffness; with the
+default geometric crack it is turned into the root-crack depth that causes
+it (see 'gearvib mesh'). The mesh stiffness comes from the tooth geometry
+(potential energy) unless --mesh-model square (the paper's Eq. 8).
 
 Every model parameter: 'gearvib config show' ([gearbox] section), any subset
 back in with --config FILE. See docs/model.md.
@@ -32,8 +38,10 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_duration(p, 2.0)
     common.add_fs(p, 20000.0, "output sampling frequency")
     common.add_crack(p, 0.0)
+    common.add_gear_geometry(p)
     p.add_argument("--eccentricity", type=float, default=1e-6, metavar="M",
-                   help="eccentricity of the eccentric gear [m] (paper §4.2; default: 1e-06)")
+                   help="eccentricity of the eccentric gear [m] in [0, 1e-3] (paper §4.2; "
+                        "default: 1e-06)")
     p.add_argument("--mill-forces", metavar="FILE", default=None,
                    help="forces file of 'gearvib mill' (.npz: time, force_x, force_y, torque); "
                         "applied to node 8 (paper Eq. 19)")
@@ -49,41 +57,63 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--channels", default=None, metavar="LIST",
                    help="comma-separated channels to write, e.g. node4_y,node5_y (default: all)")
     common.add_seed(p)
+    p.add_argument("--force", action="store_true",
+                   help="run even beyond the size limits (5e6 output samples, 5e7 solver "
+                        "steps; the estimate is printed first)")
     common.add_config(p)
     common.add_out(p, "signals.npz", "signal file (.npz, .csv or .mat)")
     common.add_json(p)
 
 
+#: names the layers below give parameters -> the flags of this command
+FLAGS = {"rpm": "--rpm", "duration": "--duration", "fs": "--fs", "crack": "--crack",
+         "eccentricity": "--eccentricity", "noise_std": "--noise", "seed": "--seed",
+         "channels": "--channels", "mill_forces": "--mill-forces"}
+
+
 def run(args: argparse.Namespace) -> int:
     from gearvib.config import load_config, section_from_config
-    from gearvib.io import SIGNAL_SUFFIXES, load_mill_forces
+    from gearvib.io import SIGNAL_SUFFIXES, check_output_path, load_mill_forces
     from gearvib.model.assembly import assemble
-    from gearvib.model.simulate import simulate
+    from gearvib.model.simulate import run_size, simulate
 
-    out = Path(args.out)
-    if out.suffix.lower() not in SIGNAL_SUFFIXES:
-        raise ParameterError("out", str(out), "file suffix must be one of "
-                             + ", ".join(SIGNAL_SUFFIXES))
+    out = check_output_path(args.out, flag="--out", suffixes=SIGNAL_SUFFIXES,
+                            inputs=[("--mill-forces", args.mill_forces),
+                                    ("--config", args.config)])
+    if args.mill_forces is None:
+        for flag, value in (("--mill-policy", args.mill_policy),
+                            ("--mill-torque", args.mill_torque)):
+            if value is not None:
+                raise ParameterError(flag, value, "must come with --mill-forces FILE (it "
+                                     "says how to use the mill record; there is none)")
     params = section_from_config("gearbox", load_config(args.config))
     loads = params.loads
     if args.mill_policy is not None:
         loads = dataclasses.replace(loads, mill_policy=check_choice(
-            "mill-policy", args.mill_policy, ("error", "tile", "zero")))
+            "--mill-policy", args.mill_policy, ("error", "tile", "zero")))
     if args.mill_torque is not None:
         loads = dataclasses.replace(loads, mill_torque=args.mill_torque)
-    params = dataclasses.replace(params, loads=loads)
+    params = common.apply_gear_geometry(dataclasses.replace(params, loads=loads), args)
     labels = assemble(params).dof_labels
     channels = None
-    if args.channels:
+    if args.channels is not None:
         channels = [c.strip() for c in args.channels.split(",") if c.strip()]
+        if not channels:
+            raise ParameterError("--channels", args.channels, "must name at least one channel, "
+                                 "e.g. node4_y,node5_y (leave the flag out for all)")
         for c in channels:
             if c not in labels:
-                raise ParameterError("channel", c, "must be one of " + ", ".join(labels))
-    mill = load_mill_forces(args.mill_forces) if args.mill_forces else None
+                raise ParameterError("--channels", c, "must be one of " + ", ".join(labels))
+    mill = load_mill_forces(args.mill_forces, flag="--mill-forces") if args.mill_forces else None
+    if all(math.isfinite(v) and v > 0 for v in (args.duration, args.fs)):
+        size = run_size(params, args.duration, args.fs)
+        common.info(f"gearbox: {size['samples']:.3g} samples, {size['steps']:.3g} solver steps, "
+                    f"~{size['memory_bytes'] / 2**20:.3g} MiB", quiet=args.json)
 
     resp = simulate(params, rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
                     eccentricity=args.eccentricity, mill_forces=mill, noise_std=args.noise,
-                    seed=args.seed, progress=sys.stderr.isatty())
+                    seed=args.seed, progress=sys.stderr.isatty(), crack_depth=args.crack_depth,
+                    force=args.force)
     resp.meta["parameters"]["run"]["mill_forces_file"] = args.mill_forces
     path = resp.save(out, channels)
     info = resp.info
@@ -94,8 +124,11 @@ def run(args: argparse.Namespace) -> int:
         quiet=args.json)
     if args.json:
         summary = resp.summary(channels)
-        summary.update({"out": str(path), "crack": args.crack, "eccentricity_m": args.eccentricity,
-                        "mill_forces": args.mill_forces, "noise_std": args.noise,
+        summary.update({"out": str(path), "crack": info["crack_severity"],
+                        "crack_depth_m": info["crack_depth_m"],
+                        "stiffness_model": info["stiffness_model"],
+                        "crack_model": info["crack_model"], "eccentricity_m": args.eccentricity,
+                        "mill_forces": args.mill_forces, "noise_m_s2": args.noise,
                         "seed": args.seed, "channels": channels or list(labels)})
         common.emit_json(summary)
     return 0
