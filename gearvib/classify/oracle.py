@@ -119,10 +119,9 @@ COMPONENT_KEYS: tuple[str, ...] = ("healthy", "crack", "mill", "noise")
 THRESHOLD_NAMES: tuple[str, ...] = ("split", "hysteresis", "cyclic", "dominance", "impulse",
                                     "defect")
 
-#: Guard at each end of a record after band-passing: at least this many reciprocal band
-#: widths [-] and at least GUARD_SECONDS [s] (:func:`guard_samples`).
+#: Default guard at each end of a record after band-passing, in reciprocal band widths [-]
+#: (:func:`guard_samples`).
 GUARD_BANDWIDTHS: float = 20.0
-GUARD_SECONDS: float = 0.1
 
 #: Fewest envelope-spectrum bins beside the first crack harmonic for its floor median.
 MIN_FLOOR_BINS: int = 4
@@ -375,34 +374,34 @@ def hysteresis_mask(env: np.ndarray, high: float, low: float) -> np.ndarray:
     return hit[run]
 
 
-def guard_samples(fs: float, band: tuple[float, float]) -> int:
-    """Samples dropped at each end after band-passing [-]: ``fs · max(GUARD_SECONDS, 20 / B)``.
+def guard_samples(fs: float, band: tuple[float, float], guard: float | None = None) -> int:
+    """Samples dropped at each end after band-passing [-]: ``ceil(fs · guard)``.
 
-    The band-pass is an ideal (FFT-mask) filter on a record taken as
-    periodic. Each component first has the straight line through its first
-    and last samples removed, so the periodic extension has no jump, only a
-    slope break, whose ringing decays as ``1/(π B t)²`` (B the band width
-    [Hz]): below 3·10⁻⁴ of the break after ``20/B`` (36 ms for the default
-    550 Hz band). A start transient of the record itself rings longer (as
-    ``1/(π B t)``): the cracked model runs start with a ≈ 10 ms transient of
-    up to 400 m/s² whose band-passed ringing fell below the impulsive-event
-    level after ≈ 60 ms (docs/classify.md), hence ``GUARD_SECONDS`` = 0.1 s.
+    Default ``guard = 20 / B`` [s], B the band width [Hz]. The band-pass is
+    an ideal (FFT-mask) filter on a record taken as periodic. Each component
+    first has the straight line through its first and last samples removed,
+    so the periodic extension has no jump, only a slope break, whose ringing
+    decays as ``1/(π B t)²``: below 3·10⁻⁴ of the break after ``20/B`` (36 ms
+    for the default 550 Hz band). A start transient *in the mill's
+    contribution* rings longer (as ``1/(π B t)``) and needs a longer
+    ``guard`` (docs/classify.md: 0.1 s for a 400 m/s² transient).
     """
-    seconds = max(GUARD_SECONDS, GUARD_BANDWIDTHS / (band[1] - band[0]))
-    return int(math.ceil(seconds * fs))
+    seconds = GUARD_BANDWIDTHS / (band[1] - band[0]) if guard is None else guard
+    return int(math.ceil(seconds * fs - 1e-9))
 
 
 def min_duration(fs: float, rotation_frequency: float, mesh_frequency: float, *,
-                 band: Any = None) -> float:
+                 band: Any = None, guard: float | None = None) -> float:
     """Shortest record [s] the oracle labels: 6 revolutions of the cracked gear + the guards.
 
     ``fs``, ``rotation_frequency`` (f_c) and ``mesh_frequency`` [Hz], ``band``
-    [Hz] as :func:`prepare` (0.92 s at 500 rpm, 20 kHz, the default band).
+    [Hz] and ``guard`` [s] as :func:`prepare` (0.793 s at 500 rpm, 20 kHz, the
+    default band and guard).
     """
     fs = check_fs(fs)
     fc = check_positive("rotation_frequency", rotation_frequency, "Hz")
     b = resolve_band(fs, band, check_positive("mesh_frequency", mesh_frequency, "Hz"))
-    return (MIN_FLOOR_BINS + 2) / fc + 2 * guard_samples(fs, b) / fs
+    return (MIN_FLOOR_BINS + 2) / fc + 2 * guard_samples(fs, b, guard) / fs
 
 
 def robust_synchronous_part(x: Any, fs: float, rotation_frequency: float) -> np.ndarray:
@@ -433,7 +432,7 @@ def robust_synchronous_part(x: Any, fs: float, rotation_frequency: float) -> np.
 
 def prepare(components: Mapping[str, Any], fs: float, rotation_frequency: float,
             mesh_frequency: float, *, other_rotation_frequency: float | None = None,
-            band: Any = None, harmonics: int = 5) -> OracleInput:
+            band: Any = None, harmonics: int = 5, guard: float | None = None) -> OracleInput:
     """Threshold-free statistics of one signal (see the module docstring).
 
     Parameters
@@ -454,6 +453,9 @@ def prepare(components: Mapping[str, Any], fs: float, rotation_frequency: float,
         Envelope band [Hz]; default ``[f_m/2, 3 f_m/2]``.
     harmonics : int
         H, harmonics of f_c tested for the IDC (5, as ``envelope_snr``).
+    guard : float, optional
+        Time dropped at each end after band-passing [s] (default 20/B,
+        :func:`guard_samples`).
     """
     fs = check_fs(fs)
     fc = check_positive("rotation_frequency", rotation_frequency, "Hz")
@@ -464,8 +466,10 @@ def prepare(components: Mapping[str, Any], fs: float, rotation_frequency: float,
     b = resolve_band(fs, band, fm)
     comps = check_components(components)
     n = comps["mill"].size
-    n_kept = n - 2 * guard_samples(fs, b)
-    need = (MIN_FLOOR_BINS + 2) / fc + 2 * guard_samples(fs, b) / fs
+    if guard is not None:
+        check_range("guard", guard, 0.0, None, unit="s")
+    n_kept = n - 2 * guard_samples(fs, b, guard)
+    need = (MIN_FLOOR_BINS + 2) / fc + 2 * guard_samples(fs, b, guard) / fs
     if n_kept < 2 or fc / 2 < (MIN_FLOOR_BINS / 2 + 1) * fs / n_kept:
         raise ParameterError("duration", n / fs,
                              f"must give >= {MIN_FLOOR_BINS} envelope-spectrum bins within "
@@ -483,7 +487,7 @@ def prepare(components: Mapping[str, Any], fs: float, rotation_frequency: float,
     if fo is not None:
         mill_ns = mill_ns - robust_synchronous_part(mill_ns, fs, fo)
     z_mill = analytic_band(mill_ns, fs, b)
-    g = guard_samples(fs, b)
+    g = guard_samples(fs, b, guard)
     keep = slice(g, n - g)
     z = {k: v[keep] for k, v in z.items()}
     z_mill = z_mill[keep]
@@ -602,7 +606,7 @@ def label_prepared(inp: OracleInput, thresholds: OracleThresholds | None = None)
 def oracle_label(components: Mapping[str, Any], fs: float, rotation_frequency: float,
                  mesh_frequency: float, *, thresholds: OracleThresholds | None = None,
                  other_rotation_frequency: float | None = None, band: Any = None,
-                 harmonics: int = 5) -> OracleResult:
+                 harmonics: int = 5, guard: float | None = None) -> OracleResult:
     """Which of M_n, P_i and IDC prevails in one signal, from its exact components.
 
     ``components``: ``healthy``, ``crack``, ``mill``, ``noise`` [m/s²] (and
@@ -616,7 +620,7 @@ def oracle_label(components: Mapping[str, Any], fs: float, rotation_frequency: f
         raise ParameterError("thresholds", type(th).__name__, "must be an OracleThresholds")
     inp = prepare(components, fs, rotation_frequency, mesh_frequency,
                   other_rotation_frequency=other_rotation_frequency, band=band,
-                  harmonics=harmonics)
+                  harmonics=harmonics, guard=guard)
     return label_prepared(inp, th)
 
 

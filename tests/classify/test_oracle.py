@@ -187,7 +187,8 @@ def test_min_duration_is_the_shortest_accepted_record():
     from gearvib.classify.oracle import min_duration
 
     d = min_duration(FS, FC, FM)
-    assert d == pytest.approx(6 / FC + 0.2, abs=2 / FS)  # 6 revolutions + two 0.1 s guards
+    assert d == pytest.approx(6 / FC + 2 * 20 / FM, abs=2 / FS)  # + two 20/B guards, B = f_m
+    assert min_duration(FS, FC, FM, guard=0.1) == pytest.approx(6 / FC + 0.2, abs=2 / FS)
     oracle_label(components(seed=0, duration=d + 0.01), FS, FC, FM)
     with pytest.raises(ParameterError) as e:
         oracle_label(components(seed=0, duration=d - 0.05), FS, FC, FM)
