@@ -127,14 +127,14 @@ def run_report(out: str | Path, settings: ReportSettings | None = None, *,
 
 def _check_record_length(design: Any) -> None:
     """Refuse, before any work, a record too short for the oracle's envelope spectrum."""
-    from gearvib.classify.oracle import MIN_FLOOR_BINS
+    from gearvib.classify.oracle import min_duration
 
     for c in design.cases:
         gb = c.gearbox.gearbox
         f_in = c.gearbox.rpm / 60.0
         f_c = f_in if gb.defects.cracked_gear == "input" else (
             f_in * gb.input_gear.teeth / gb.output_gear.teeth)
-        need = (MIN_FLOOR_BINS + 2) / f_c
+        need = min_duration(c.gearbox.fs, f_c, f_in * gb.input_gear.teeth)
         if c.gearbox.duration < need:
             raise ParameterError(f"design {design.path}: duration", c.gearbox.duration,
                                  f"must be at least {need:.3g} s so that the envelope spectrum "

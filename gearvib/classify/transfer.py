@@ -44,6 +44,10 @@ def transfer_labels(train_ds: Any, train_oracle: pd.DataFrame, target_ds: Any,
     """
     if kind not in runner.LEARNERS:
         raise ParameterError("classifier", kind, "must be one of " + ", ".join(runner.LEARNERS))
+    train_oracle = train_oracle[train_oracle["label"].notna()].reset_index(drop=True)
+    if train_oracle.empty:
+        raise ParameterError("training dataset", "no case with an oracle label",
+                             "must hold labelled cases to train on")
     setup = runner.gear_setup(train_oracle)
     target_setup = runner.gear_setup(target_oracle)
     if target_setup != setup:
