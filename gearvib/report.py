@@ -203,27 +203,38 @@ def _sensitivity(res: ReportResult, designs: dict[str, Any], progress: bool, log
 
 
 def _learned(res: ReportResult, designs: dict[str, Any], progress: bool, log) -> None:
+    """Blind and rule classifiers: grouped CV on the paper design, and trained on the wide one.
+
+    The tables of a learned classifier are its labels of the paper design:
+    from the model trained on the training design's oracle labels when there
+    is one (it never saw the paper design), else its out-of-fold predictions.
+    """
     from gearvib.classify import runner
+    from gearvib.classify.tables import build_tables, check_trends
     from gearvib.classify.transfer import transfer_labels
 
     paper = _open(res, designs, "paper")
+    oracle = res.oracle
     for kind in ("blind", "rules"):
-        log(f"{kind} classifier: training on oracle labels, grouped cross-validation")
+        log(f"{kind} classifier: grouped cross-validation on the paper design")
+        on_paper = runner.learned_labels(paper, oracle, kind, channel=res.settings.channel)
+        entry = {**on_paper.cv.as_dict(), "cv_design": "paper"}
+        labels = on_paper.labels
         if "train" in designs:
-            learned = transfer_labels(_open(res, designs, "train"), res.train_oracle,
-                                      paper, res.oracle, kind,
-                                      channel=res.settings.channel)
-        else:
-            learned = runner.learned_labels(paper, res.oracle, kind,
-                                            channel=res.settings.channel)
-        cases = res.oracle.assign(label=res.oracle["case_id"].map(learned.labels))
-        from gearvib.classify.tables import build_tables, check_trends
-
+            log(f"{kind} classifier: trained on the training design, applied to the paper's")
+            learned = transfer_labels(_open(res, designs, "train"), res.train_oracle, paper,
+                                      oracle, kind, channel=res.settings.channel)
+            labels = learned.labels
+            entry["train_design"] = {k: learned.cv.as_dict()[k] for k in (
+                "grouped_cv_accuracy", "majority_baseline_accuracy", "n_groups")}
+        cases = oracle.assign(label=oracle["case_id"].map(labels))
+        ok = oracle["label"].notna().to_numpy()
+        entry["labels_from"] = "train design model" if "train" in designs else "out-of-fold"
+        entry["paper_design_accuracy"] = float(np.mean(
+            cases["label"].to_numpy()[ok] == oracle["label"].to_numpy()[ok]))
         res.tables[kind] = build_tables(cases)
         res.trends[kind] = check_trends(cases)
-        agree = float(np.mean(cases["label"].to_numpy() == res.oracle["label"].to_numpy()))
-        res.classifiers[kind] = {**learned.cv.as_dict(), "paper_design_accuracy": agree,
-                                 "trained_on": "train" if "train" in designs else "paper (CV)"}
+        res.classifiers[kind] = entry
 
 
 # ---------------------------------------------------------------------------
@@ -421,11 +432,17 @@ def _doc(res: ReportResult) -> Any:
     for kind in ("blind", "rules"):
         c = res.classifiers.get(kind)
         if c:
-            rows.append([kind, c["trained_on"], c["grouped_cv_accuracy"],
-                         c["majority_baseline_accuracy"], c["paper_design_accuracy"],
-                         c["n_groups"]])
-    doc.table(["classifier", "trained on", "grouped-CV accuracy", "majority baseline",
-               "accuracy on the paper design vs oracle", "CV groups (mill runs)"], rows)
+            t = c.get("train_design", {})
+            rows.append([kind, c["grouped_cv_accuracy"], c["majority_baseline_accuracy"],
+                         c["n_groups"], t.get("grouped_cv_accuracy"),
+                         t.get("majority_baseline_accuracy"), c["paper_design_accuracy"]])
+    doc.p("Grouped cross-validation: the folds split the mill runs (`op_id`), so no signal "
+          "is judged by a model that saw its mill record. The last column: the labels the "
+          "tables of that classifier use (from the model trained on the training design, "
+          "which never saw the paper design) against the oracle.")
+    doc.table(["classifier", "grouped-CV accuracy, paper design", "majority baseline",
+               "CV groups", "grouped-CV accuracy, training design", "its majority baseline",
+               "paper-design labels vs oracle"], rows)
     doc.h(2, "Figures")
     for number in ("6", "7", "8"):
         doc.figure(res.figures[f"corners_{number}"],

@@ -71,8 +71,9 @@ def run(args: argparse.Namespace) -> int:
         for kind in ("blind", "rules"):
             c = res.classifiers.get(kind)
             if c:
-                print(f"{kind} classifier: grouped-CV accuracy {c['grouped_cv_accuracy']:.2f} "
-                      f"(majority baseline {c['majority_baseline_accuracy']:.2f}), "
-                      f"{c['paper_design_accuracy']:.2f} on the paper design vs the oracle")
+                print(f"{kind} classifier: grouped-CV accuracy on the paper design "
+                      f"{c['grouped_cv_accuracy']:.2f} (majority baseline "
+                      f"{c['majority_baseline_accuracy']:.2f}); its tables' labels agree with "
+                      f"the oracle's in {c['paper_design_accuracy']:.0%} of the cases")
         common.info(f"report: {out / 'report.md'} and {out / 'report.html'}")
     return 0
