@@ -17,6 +17,12 @@ points — the motor sits on node 1 and the mill on node 8 (Eqs. 19-20: motor
 torque on DOF 3, mill forces on DOF 22-23, resistive torque on DOF 24).
 Bearings sit at the shaft ends (nodes 1, 3, 6, 8). DOF of node N (1-based):
 3(N-1) + {0: x, 1: y, 2: θz}.
+
+With the default unreduced Timoshenko shafts (``shaft.model =
+"timoshenko"``) the bending slopes φx, φy of every node are internal DOF,
+placed after the 24 observable ones: DOF 24 + 2(N-1) + {0: φx, 1: φy}
+(:attr:`GearboxModel.internal_labels`). They carry no load and are no output
+channel; the 24 observable DOF keep their numbering and names.
 """
 
 from __future__ import annotations
@@ -82,6 +88,9 @@ class GearboxModel:
     mesh_load : float or None
         Mesh force [N] of the loaded (tip-relieved) stiffness; ``None``: the
         configured resistive torque's.
+    n_internal : int
+        Internal DOF after the observable ones (the bending slopes of the
+        unreduced shafts, 2 per node; 0 for the condensed / App. B shafts).
     """
 
     mass: np.ndarray
@@ -107,11 +116,24 @@ class GearboxModel:
     mesh_table: Any = None
     user_mesh: bool = False
     mesh_load: float | None = None
+    n_internal: int = 0
 
     @property
     def n_dof(self) -> int:
-        """Number of DOF (24 by default)."""
+        """Number of DOF of the matrices, internal slopes included (40 by default)."""
         return self.mass.shape[0]
+
+    @property
+    def n_observed(self) -> int:
+        """Number of observable DOF x, y, θz of the nodes (24), the first of the matrices."""
+        return 3 * self.n_nodes
+
+    @property
+    def internal_labels(self) -> tuple[str, ...]:
+        """Names of the internal DOF, ``node{N}_phi_{x|y}`` (slopes; no output channel)."""
+        if not self.n_internal:
+            return ()
+        return tuple(f"node{n + 1}_phi_{d}" for n in range(self.n_nodes) for d in ("x", "y"))
 
     @property
     def n_nodes(self) -> int:
@@ -125,7 +147,7 @@ class GearboxModel:
 
     @property
     def dof_labels(self) -> tuple[str, ...]:
-        """Channel name of every DOF, ``node{N}_{x|y|theta}``."""
+        """Channel name of every observable DOF, ``node{N}_{x|y|theta}`` (the first 24)."""
         return tuple(f"node{n + 1}_{d}" for n in range(self.n_nodes) for d in DIRECTIONS)
 
     def dof(self, node: int, direction: str) -> int:
@@ -137,8 +159,13 @@ class GearboxModel:
         return 3 * (node - 1) + DIRECTIONS.index(direction)
 
     def mesh_deflection(self, displacement: np.ndarray) -> np.ndarray:
-        """Σ = σᵀ X [m] for displacement(s) of shape (n,) or (nt, n) (Eq. A12)."""
-        return np.asarray(displacement) @ self.sigma
+        """Σ = σᵀ X [m] for displacement(s) of shape (n,) or (nt, n) (Eq. A12).
+
+        ``n`` is ``n_dof`` or ``n_observed`` (σ acts on the observable x, y, θz
+        of the gear nodes only, so a response's 24 channels suffice).
+        """
+        x = np.asarray(displacement)
+        return x @ self.sigma[: x.shape[-1]]
 
 
 def shaft_node_order(z: np.ndarray, gear_position: float) -> list[int]:
@@ -198,20 +225,30 @@ def assemble(params: GearboxParams | None = None, mesh_stiffness: Any = None,
     Mi, Ki, zi = shaft_matrices(p.input_shaft)
     Mo, Ko, zo = shaft_matrices(p.output_shaft)
     ni, no = zi.size, zo.size
+    si = (Mi.shape[0] - 3 * ni) // ni  # internal (slope) DOF per node: 2 or 0
+    so = (Mo.shape[0] - 3 * no) // no
     order_i = shaft_node_order(zi, p.input_shaft.gear_position)
     order_o = shaft_node_order(zo, p.output_shaft.gear_position)[::-1]
-    pi = np.array([3 * k + j for k in order_i for j in range(3)])
-    po = np.array([3 * k + j for k in order_o for j in range(3)])
-    Mi, Ki, zi = Mi[np.ix_(pi, pi)], Ki[np.ix_(pi, pi)], zi[order_i]
-    Mo, Ko, zo = Mo[np.ix_(po, po)], Ko[np.ix_(po, po)], zo[order_o]
-    n = 3 * (ni + no)
+    nobs = 3 * (ni + no)
+    n = nobs + si * ni + so * no
+    # global index of each shaft matrix row: observable block first, slopes after
+    gi_in = np.empty(Mi.shape[0], dtype=int)
+    gi_out = np.empty(Mo.shape[0], dtype=int)
+    for pos, k in enumerate(order_i):
+        gi_in[3 * k: 3 * k + 3] = 3 * pos + np.arange(3)
+        gi_in[3 * ni + si * k: 3 * ni + si * (k + 1)] = nobs + si * pos + np.arange(si)
+    for pos, k in enumerate(order_o):
+        gi_out[3 * k: 3 * k + 3] = 3 * (ni + pos) + np.arange(3)
+        gi_out[3 * no + so * k: 3 * no + so * (k + 1)] = (nobs + si * ni + so * pos
+                                                           + np.arange(so))
+    zi, zo = zi[order_i], zo[order_o]
     M = np.zeros((n, n))
     K = np.zeros((n, n))
     Cb = np.zeros((n, n))
-    M[: 3 * ni, : 3 * ni] = Mi
-    K[: 3 * ni, : 3 * ni] = Ki
-    M[3 * ni:, 3 * ni:] = Mo
-    K[3 * ni:, 3 * ni:] = Ko
+    M[np.ix_(gi_in, gi_in)] = Mi
+    K[np.ix_(gi_in, gi_in)] = Ki
+    M[np.ix_(gi_out, gi_out)] = Mo
+    K[np.ix_(gi_out, gi_out)] = Ko
     node_z = np.concatenate([zi, zo])
     shaft = ("input",) * ni + ("output",) * no
     pinion = 1 + int(np.argmin(np.abs(zi - p.input_shaft.gear_position)))
@@ -256,7 +293,7 @@ def assemble(params: GearboxParams | None = None, mesh_stiffness: Any = None,
 
     rigid = np.zeros(n)
     th_in = np.arange(2, 3 * ni, 3)
-    th_out = np.arange(3 * ni + 2, n, 3)
+    th_out = np.arange(3 * ni + 2, nobs, 3)
     rigid[th_in] = 1.0
     rigid[th_out] = -sigma[3 * (pinion - 1) + 2] / sigma[3 * (wheel - 1) + 2]
     rigid /= np.sqrt(rigid @ M @ rigid)
@@ -267,5 +304,5 @@ def assemble(params: GearboxParams | None = None, mesh_stiffness: Any = None,
         motor_node=motor_node, mill_node=mill_node, bearing_nodes=bearings,
         base_radius_in=rb1, base_radius_out=rb2, contact_ratio=eps, k1=k1, k2=k2,
         k_mean=k_mean, rayleigh=(a, b), rigid_mode=rigid, params=p, mesh_table=table,
-        user_mesh=mesh_stiffness is not None, mesh_load=mesh_load,
+        user_mesh=mesh_stiffness is not None, mesh_load=mesh_load, n_internal=n - nobs,
     )

@@ -28,14 +28,16 @@ class ModalResult:
     frequencies : ndarray (n,)
         Natural frequencies [Hz], ascending (the rigid-body rotation ≈ 0).
     shapes : ndarray (n_dof, n)
-        Mass-normalised mode shapes (columns).
+        Mass-normalised mode shapes (columns) over all DOF of the model: the
+        24 observable ones named by ``labels`` first, then the internal
+        slopes of the unreduced shafts (``GearboxModel.internal_labels``).
     descriptions : tuple[str, ...]
         One line per mode.
     energy : list[dict]
         Per mode: kinetic-energy shares ``x``, ``y``, ``theta``, ``input``,
         ``output`` and strain-energy share ``mesh`` [-].
     labels : tuple[str, ...]
-        DOF names ``node{N}_{x|y|theta}``.
+        Names ``node{N}_{x|y|theta}`` of the observable DOF (the first rows of ``shapes``).
     mesh_stiffness : float
         The mesh stiffness the modes were computed at [N/m].
     """
@@ -66,7 +68,7 @@ class ModalResult:
 
         if ax is None:
             _, ax = plt.subplots(figsize=(9, 3))
-        v = self.shapes[:, index - 1]
+        v = self.shapes[: len(self.labels), index - 1]  # the observable DOF
         ax.bar(np.arange(v.size), v / (np.abs(v).max() or 1.0))
         ax.set_xticks(np.arange(v.size), self.labels, rotation=90, fontsize=6)
         ax.set_title(f"mode {index}: {self.frequencies[index - 1]:.1f} Hz — "
@@ -112,6 +114,12 @@ def natural_frequencies(
     w2 = np.clip(w2, 0.0, None)
     freqs = np.sqrt(w2) / (2 * np.pi)
     ninput = sum(1 for s in m.node_shaft if s == "input")
+    nobs = m.n_observed
+    # kinetic energy of the slopes φx (φy) counts in the x-z (y-z) bending plane
+    slope_in = [nobs + 2 * k + j for k in range(ninput) for j in (0, 1)]
+    dirs = {d: np.r_[np.arange(j, nobs, 3), np.arange(nobs + j, m.n_dof, 2) if j < 2 else []]
+            for j, d in enumerate(("x", "y", "theta"))}
+    shaft_in = np.r_[np.arange(3 * ninput), slope_in if m.n_internal else []].astype(int)
     energy: list[dict[str, float]] = []
     desc: list[str] = []
     for i in range(V.shape[1]):
@@ -120,12 +128,13 @@ def natural_frequencies(
         tot = ke.sum() or 1.0
         se = v @ K @ v
         mesh = km * (m.sigma @ v) ** 2 / se if se > 0 else 0.0
+        e_in = float(ke[shaft_in].sum() / tot)
         e = {
-            "x": float(ke[0::3].sum() / tot),
-            "y": float(ke[1::3].sum() / tot),
-            "theta": float(ke[2::3].sum() / tot),
-            "input": float(ke[: 3 * ninput].sum() / tot),
-            "output": float(ke[3 * ninput:].sum() / tot),
+            "x": float(ke[dirs["x"].astype(int)].sum() / tot),
+            "y": float(ke[dirs["y"].astype(int)].sum() / tot),
+            "theta": float(ke[dirs["theta"].astype(int)].sum() / tot),
+            "input": e_in,
+            "output": 1.0 - e_in,
             "mesh": float(mesh),
         }
         energy.append(e)

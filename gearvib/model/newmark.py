@@ -60,12 +60,15 @@ def _newmark_kernel(Hx, Hv, Ha, GB, u, sigma, su, dk, loads, x, v, a,
                     a0, a2, a3, dt, gamma, every, out_x, out_v, out_a, rec0, want_v):
     """Advance ``loads.shape[0]`` steps in place; record every ``every`` steps.
 
+    Records the first ``out_x.shape[1]`` DOF (the observable ones).
+
     y = Hx x + Hv v + Ha a + GB l  (= A⁻¹ r), then Sherman-Morrison with
     u = A⁻¹σ, su = σᵀu. Returns the number of records written.
     """
     n = x.size
     m = loads.shape[1]
     nsteps = loads.shape[0]
+    nr = out_x.shape[1]
     y = np.empty(n)
     xn = np.empty(n)
     rec = rec0
@@ -94,10 +97,11 @@ def _newmark_kernel(Hx, Hv, Ha, GB, u, sigma, su, dk, loads, x, v, a,
             a[i] = an
             x[i] = xn[i]
         if (step + 1) % every == 0:
-            out_x[rec, :] = x
-            out_a[rec, :] = a
-            if want_v:
-                out_v[rec, :] = v
+            for i in range(nr):
+                out_x[rec, i] = x[i]
+                out_a[rec, i] = a[i]
+                if want_v:
+                    out_v[rec, i] = v[i]
             rec += 1
     return rec
 
@@ -144,6 +148,7 @@ def newmark(
     dk0: float = 0.0,
     chunk: int | None = None,
     callback: Callable[[int], None] | None = None,
+    n_record: int | None = None,
 ) -> NewmarkResult:
     """Integrate M ẍ + C ẋ + (K + Δk_n σσᵀ) x = B u_n over ``loads.shape[0]`` steps.
 
@@ -172,6 +177,9 @@ def newmark(
     chunk, callback
         Steps per kernel call, and ``callback(steps_done)`` after each call
         (progress bars).
+    n_record : int, optional
+        Record only the first ``n_record`` DOF (default: all), e.g. the
+        observable DOF of a model whose internal DOF come last.
     """
     M = np.asarray(M, dtype=float)
     C = np.asarray(C, dtype=float)
@@ -202,9 +210,12 @@ def newmark(
     l0 = np.zeros(B.shape[1]) if load0 is None else np.asarray(load0, dtype=float)
     acc = initial_acceleration(M, C, K, B, l0, x0, v0, sigma, dk0)
     nrec = nsteps // record_every
-    out_x = np.empty((nrec, n))
-    out_a = np.empty((nrec, n))
-    out_v = np.empty((nrec if with_velocity else 0, n))
+    nr = n if n_record is None else int(n_record)
+    if not (1 <= nr <= n):
+        raise ParameterError("n_record", n_record, f"must be an integer in [1, {n}]")
+    out_x = np.empty((nrec, nr))
+    out_a = np.empty((nrec, nr))
+    out_v = np.empty((nrec if with_velocity else 0, nr))
     chunk = nsteps if not chunk else int(chunk)
     chunk = max(record_every, (chunk // record_every) * record_every)
     rec = 0

@@ -55,9 +55,13 @@ class ShaftParams:
         text says 4 or 6 in different places). At least 2 so that the gear
         node is interior.
     model : str
-        ``"timoshenko"``: Timoshenko beam elements (bending in two planes
-        with shear and rotary inertia, plus torsion), bending slopes
-        statically (Guyan) condensed out of the assembled shaft.
+        A name of :data:`gearvib.model.shaft_element.SHAFT_MODELS`.
+        ``"timoshenko"`` (default): Timoshenko beam elements (bending in two
+        planes with shear and rotary inertia, plus torsion), the bending
+        slopes kept as internal DOF (the exact FE model of the mesh; outputs
+        stay x, y, θz of the nodes). ``"timoshenko_guyan"``: the same, slopes
+        statically (Guyan) condensed out of the assembled shaft (the paper's
+        3 DOF per node; modes above ~900 Hz too high, docs/model.md).
         ``"paper_appendix_b"``: the paper's reduced 6x6 element matrices
         (Eqs. A22, A23), typos corrected (see docs/model.md).
     """
@@ -86,7 +90,9 @@ class ShaftParams:
         check_range(f"{self._name}.poisson_ratio", self.poisson_ratio, 0.0, 0.5,
                     high_inclusive=False)
         check_int(f"{self._name}.n_elements", self.n_elements, 2, 200)
-        check_choice(f"{self._name}.model", self.model, ("timoshenko", "paper_appendix_b"))
+        from gearvib.model.shaft_element import SHAFT_MODELS
+
+        check_choice(f"{self._name}.model", self.model, SHAFT_MODELS)
 
     @property
     def shear_modulus(self) -> float:
@@ -529,9 +535,12 @@ class GearboxParams:
     def config_comments() -> dict[str, str]:
         """Comments of ``gearvib config show``: the names each model registry accepts."""
         from gearvib.model.registry import CRACK_MODELS, MESH_STIFFNESS_MODELS
+        from gearvib.model.shaft_element import SHAFT_MODELS
 
+        shaft = "one of " + ", ".join(SHAFT_MODELS)
         return {"mesh.stiffness_model": "one of " + ", ".join(MESH_STIFFNESS_MODELS),
-                "defects.crack_model": "one of " + ", ".join(CRACK_MODELS)}
+                "defects.crack_model": "one of " + ", ".join(CRACK_MODELS),
+                "input_shaft.model": shaft, "output_shaft.model": shaft}
 
     @classmethod
     def paper_literal(cls) -> GearboxParams:

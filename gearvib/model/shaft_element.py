@@ -1,19 +1,25 @@
 """Shaft finite elements: Timoshenko beam (two bending planes + torsion) (paper §3.1.2, App. B).
 
-Two shaft models:
+Three shaft models, registered in :data:`SHAFT_MODELS` (``shaft.model``):
 
-* **Timoshenko** (default). Each node of the *assembled* shaft carries five
+* ``"timoshenko"`` (default): each node of the assembled shaft carries five
   DOF ``[x, y, θz, φx, φy]``: the two lateral displacements [m], the torsion
   angle [rad], and the two bending rotations (cross-section slopes in the
   x-z and y-z planes) [rad]. Bending uses the two-node Timoshenko element
   with shear deformation and rotary inertia (Przemieniecki; Friswell et al.,
   *Dynamics of Rotating Machines*, §5.4), torsion the linear two-node
-  element. The paper keeps only ``[x, y, θz]`` per node (Eq. 12): the
-  bending rotations are removed by static (Guyan) condensation of the
-  assembled shaft (:func:`guyan_condense`). Condensing one element alone
-  would leave a mechanism, so condensation always follows assembly.
-* **Paper Appendix B** (:func:`paper_appendix_b_element`): the 6x6 matrices
-  of Eqs. A22-A23 on ``[x1, y1, θ1, x2, y2, θ2]``, typos corrected.
+  element. The slopes stay in the model (unreduced, exact for the mesh):
+  they are *internal* DOF, ordered after the observable ``[x, y, θz]`` of
+  every node, and are no output channel.
+* ``"timoshenko_guyan"``: the same assembled shaft with the slopes removed
+  by static (Guyan) condensation (:func:`guyan_condense`), the paper's
+  24-DOF ``[x, y, θz]`` per node (Eq. 12). Static flexibility exact, but the
+  condensed inertia makes modes above ~900 Hz 1.7-3.5 % and above 2.4 kHz
+  ~25 % too high with 3 elements per shaft (issue 9, docs/model.md).
+  Condensing one element alone would leave a mechanism, so condensation
+  always follows assembly.
+* ``"paper_appendix_b"`` (:func:`paper_appendix_b_element`): the 6x6
+  matrices of Eqs. A22-A23 on ``[x1, y1, θ1, x2, y2, θ2]``, typos corrected.
 
 All matrices are in SI units: masses [kg], [kg·m], [kg·m²]; stiffnesses
 [N/m], [N], [N·m/rad].
@@ -21,6 +27,7 @@ All matrices are in SI units: masses [kg], [kg·m], [kg·m²]; stiffnesses
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +39,8 @@ from gearvib.model.params import ShaftParams
 FULL_DOF = ("x", "y", "theta", "phi_x", "phi_y")
 #: DOF per node kept in the gearbox model (paper Eq. 12)
 KEPT_DOF = ("x", "y", "theta")
+#: internal DOF per node of the unreduced model (bending slopes), not output channels
+SLOPE_DOF = ("phi_x", "phi_y")
 
 
 @dataclass(frozen=True)
@@ -227,23 +236,64 @@ def paper_appendix_b_element(length: float, section: ShaftSection) -> tuple[np.n
     return M, K
 
 
+@dataclass(frozen=True)
+class ShaftModel:
+    """An entry of :data:`SHAFT_MODELS`.
+
+    Attributes
+    ----------
+    element : callable
+        ``element(length [m], section) -> (M, K)`` of one element.
+    dof_per_node : int
+        DOF per node of the assembled shaft (5: ``[x, y, θz, φx, φy]``;
+        3: ``[x, y, θz]``).
+    condense : bool
+        True: Guyan-condense the slopes onto ``[x, y, θz]`` after assembly.
+    description : str
+        One line for the docs and ``gearvib config show``.
+    """
+
+    element: Callable[[float, ShaftSection], tuple[np.ndarray, np.ndarray]]
+    dof_per_node: int
+    condense: bool
+    description: str
+
+    @property
+    def internal_dof_per_node(self) -> int:
+        """Slope DOF per node that stay in the gearbox model (2 or 0)."""
+        return self.dof_per_node - 3 if not self.condense else 0
+
+
+def _registry() -> dict[str, ShaftModel]:
+    return {
+        "timoshenko": ShaftModel(
+            timoshenko_shaft_element, 5, False,
+            "Timoshenko beam + torsion, bending slopes kept as internal DOF (exact FE model)"),
+        "timoshenko_guyan": ShaftModel(
+            timoshenko_shaft_element, 5, True,
+            "Timoshenko beam + torsion, slopes Guyan-condensed: the paper's 3 DOF per node"),
+        "paper_appendix_b": ShaftModel(
+            paper_appendix_b_element, 3, False,
+            "the paper's Eqs. A22-A23 (rotations dropped), typos corrected"),
+    }
+
+
 def assemble_shaft(
     positions: np.ndarray, section: ShaftSection, model: str = "timoshenko"
 ) -> tuple[np.ndarray, np.ndarray, int]:
-    """Assemble one free shaft; return ``(M, K, dof_per_node)``.
+    """Assemble one free shaft node by node; return ``(M, K, dof_per_node)``.
 
-    ``"timoshenko"``: 5 DOF per node ``[x, y, θz, φx, φy]`` (unreduced);
-    ``"paper_appendix_b"``: 3 DOF per node ``[x, y, θz]``.
+    ``"timoshenko"`` / ``"timoshenko_guyan"``: 5 DOF per node
+    ``[x, y, θz, φx, φy]`` (unreduced); ``"paper_appendix_b"``: 3 DOF per
+    node ``[x, y, θz]``.
     """
     z = np.asarray(positions, dtype=float)
     if z.ndim != 1 or z.size < 2 or np.any(np.diff(z) <= 0):
         raise ParameterError("positions", z, "must be >= 2 strictly increasing node positions [m]")
-    if model == "timoshenko":
-        element, ndof = timoshenko_shaft_element, 5
-    elif model == "paper_appendix_b":
-        element, ndof = paper_appendix_b_element, 3
-    else:
-        raise ParameterError("shaft.model", model, "must be 'timoshenko' or 'paper_appendix_b'")
+    if model not in SHAFT_MODELS:
+        raise ParameterError("shaft.model", model, "must be one of " + ", ".join(SHAFT_MODELS))
+    spec = SHAFT_MODELS[model]
+    element, ndof = spec.element, spec.dof_per_node
     n = z.size * ndof
     M = np.zeros((n, n))
     K = np.zeros((n, n))
@@ -261,7 +311,8 @@ def guyan_condense(
     """Static (Guyan) condensation onto the ``masters`` DOF.
 
     With slaves s and masters m, T = [I; -K_ss⁻¹ K_sm] (rows in the original
-    order); K_r = Tᵀ K T = K_mm - K_ms K_ss⁻¹ K_sm, M_r = Tᵀ M T.
+    order); K_r = Tᵀ K T = K_mm - K_ms K_ss⁻¹ K_sm, M_r = Tᵀ M T
+    (Guyan 1965, doi:10.2514/3.2874).
 
     Returns
     -------
@@ -281,25 +332,51 @@ def guyan_condense(
     return 0.5 * (Mr + Mr.T), 0.5 * (Kr + Kr.T), T
 
 
+def plane_dofs(n_nodes: int, n_dof: int, plane: str = "x") -> np.ndarray:
+    """Indices of one bending plane in a :func:`shaft_matrices` matrix of size ``n_dof``.
+
+    ``plane`` ``"x"``: the x DOF of every node, then (unreduced model, n_dof =
+    5 n_nodes) the slopes φx; ``"y"``: y and φy. Order of
+    :func:`shaft_matrices`: ``[x, y, θz]`` of every node, then ``[φx, φy]``
+    of every node.
+    """
+    j = {"x": 0, "y": 1}[plane]
+    idx = [3 * i + j for i in range(n_nodes)]
+    if n_dof == 5 * n_nodes:
+        idx += [3 * n_nodes + 2 * i + j for i in range(n_nodes)]
+    return np.array(idx)
+
+
 def shaft_matrices(
     shaft: ShaftParams, positions: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mass and stiffness of one free shaft on ``[x, y, θz]`` per node (paper Eq. 12).
+    """Mass and stiffness of one free shaft, observable ``[x, y, θz]`` DOF first.
 
-    Timoshenko model: assembled with 5 DOF per node, then the bending
-    rotations are Guyan-condensed out (:func:`guyan_condense`). Appendix B
-    model: assembled directly.
+    Order: ``[x, y, θz]`` of node 1, 2, … (paper Eq. 12), then — model
+    ``"timoshenko"`` only — the slopes ``[φx, φy]`` of node 1, 2, … (internal
+    DOF). ``"timoshenko_guyan"``: the slopes Guyan-condensed out
+    (:func:`guyan_condense`); ``"paper_appendix_b"``: assembled directly.
 
     Returns
     -------
-    (M, K, z): 3n x 3n matrices [SI] and the node positions z [m].
+    (M, K, z): 3n x 3n (or 5n x 5n) matrices [SI] and the node positions z [m].
     """
     z = (shaft_node_positions(shaft.length, shaft.gear_position, shaft.n_elements)
          if positions is None else np.asarray(positions, dtype=float))
     sec = section_properties(shaft)
+    spec = SHAFT_MODELS[shaft.model]
     M, K, ndof = assemble_shaft(z, sec, shaft.model)
     if ndof == 3:
         return M, K, z
     masters = np.array([5 * i + j for i in range(z.size) for j in range(3)])
-    Mr, Kr, _ = guyan_condense(M, K, masters)
-    return Mr, Kr, z
+    if spec.condense:
+        Mr, Kr, _ = guyan_condense(M, K, masters)
+        return Mr, Kr, z
+    slopes = np.array([5 * i + j for i in range(z.size) for j in (3, 4)])
+    order = np.r_[masters, slopes]
+    return M[np.ix_(order, order)], K[np.ix_(order, order)], z
+
+
+#: shaft models by name (``shaft.model``): the one list the parameters, the
+#: config comments and the docs read
+SHAFT_MODELS: dict[str, ShaftModel] = _registry()

@@ -329,7 +329,8 @@ def solve(prob: GearboxProblem, callback: Callable[[int], None] | None = None) -
     return newmark(m.mass, m.damping, m.stiffness, prob.B, prob.loads, prob.dt, prob.x0,
                    prob.v0, sigma=m.sigma, dk=prob.dk, gamma=sp.gamma, beta=sp.beta,
                    record_every=sub, load0=prob.load0, dk0=prob.dk0,
-                   chunk=max(sub, 20000 // sub * sub), callback=callback)
+                   chunk=max(sub, 20000 // sub * sub), callback=callback,
+                   n_record=m.n_observed)
 
 
 def simulate(

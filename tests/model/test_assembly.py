@@ -15,7 +15,13 @@ def model():
 
 
 def test_sizes_and_numbering(model):
-    assert model.n_dof == 24 and model.n_nodes == 8
+    # 24 observable DOF (x, y, θz of 8 nodes) first, then the 16 bending slopes
+    # of the unreduced Timoshenko shafts (issue 9 item 6)
+    assert model.n_observed == 24 and model.n_nodes == 8
+    assert model.n_dof == 40 and model.n_internal == 16
+    assert len(model.dof_labels) == 24 and model.internal_labels[0] == "node1_phi_x"
+    assert not any(lab.endswith(("_x", "_y", "_theta")) and "phi" not in lab
+                   for lab in model.internal_labels)
     assert (model.pinion_node, model.wheel_node) == (4, 5)  # the mesh couples nodes 4 and 5
     assert model.motor_node == 1 and model.mill_node == 8
     np.testing.assert_allclose(model.node_z, [0, 0.15, 0.5, 0.3, 0.3, 0.5, 0.15, 0])
@@ -51,11 +57,11 @@ def test_total_mass_and_inertia_conserved(model):
     sec = section_properties(ShaftParams())
     shafts = 2 * sec.density * sec.area * 0.5
     lumped = p.motor.mass + p.mill.mass + p.input_gear.mass + p.output_gear.mass
-    e = np.zeros(24)
-    e[0::3] = 1.0
+    e = np.zeros(model.n_dof)  # a rigid x translation: slopes stay 0
+    e[0:24:3] = 1.0
     assert e @ model.mass @ e == pytest.approx(shafts + lumped, rel=1e-12)
     # polar inertia of the input line: shaft ρ J L + motor + pinion
-    e = np.zeros(24)
+    e = np.zeros(model.n_dof)
     e[[model.dof(n, "theta") for n in (1, 2, 3, 4)]] = 1.0
     j = sec.density * sec.polar_moment * 0.5 + p.motor.inertia + p.input_gear.inertia
     assert e @ model.mass @ e == pytest.approx(j, rel=1e-12)
@@ -81,3 +87,28 @@ def test_paper_appendix_b_variant_assembles():
     assert m.base_radius_in == pytest.approx(0.066)  # Table 3 literal radius
     ev = np.linalg.eigvalsh(m.stiffness)
     assert np.sum(np.abs(ev) < 1e-9 * ev.max()) == 1
+
+
+def test_guyan_option_is_the_papers_24_dof_model():
+    """The condensed shafts (``shaft.model = "timoshenko_guyan"``) give the paper's
+    24-DOF variant: same observable numbering, no internal DOF."""
+    from gearvib.model.params import InputShaftParams, OutputShaftParams
+
+    p = GearboxParams(input_shaft=InputShaftParams(model="timoshenko_guyan"),
+                      output_shaft=OutputShaftParams(model="timoshenko_guyan"))
+    m = assemble(p)
+    assert m.n_dof == 24 and m.n_internal == 0 and m.internal_labels == ()
+    assert m.dof_labels == assemble(GearboxParams()).dof_labels
+
+
+def test_exact_shafts_are_softer_than_condensed():
+    """Guyan condensation constrains the slopes to their static shape, a
+    Rayleigh-Ritz restriction: each condensed frequency is >= the unreduced one
+    (interlacing / Rayleigh's principle), and equal below the first bending modes."""
+    from gearvib.model.params import InputShaftParams, OutputShaftParams
+
+    p = GearboxParams(input_shaft=InputShaftParams(model="timoshenko_guyan"),
+                      output_shaft=OutputShaftParams(model="timoshenko_guyan"))
+    fg = natural_frequencies(p).frequencies[1:]
+    fe = natural_frequencies().frequencies[1:24]
+    assert np.all(fg >= fe * (1 - 1e-9))

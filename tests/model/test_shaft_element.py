@@ -10,6 +10,7 @@ from gearvib.model.shaft_element import (
     assemble_shaft,
     guyan_condense,
     paper_appendix_b_element,
+    plane_dofs,
     section_properties,
     shaft_matrices,
     shaft_node_positions,
@@ -17,7 +18,8 @@ from gearvib.model.shaft_element import (
     torsion_element,
 )
 
-SHAFT = ShaftParams()  # Table 4: L = 0.5 m, r = 18 mm, steel
+SHAFT = ShaftParams()  # Table 4: L = 0.5 m, r = 18 mm, steel, unreduced Timoshenko
+GUYAN = ShaftParams(model="timoshenko_guyan")  # the slopes condensed (paper's 3 DOF/node)
 SEC = section_properties(SHAFT)
 
 
@@ -88,7 +90,9 @@ def exact_free_free(count, L, sec):
 
 
 def _planar_x(M, K, nnode, keep):
-    idx = np.array([3 * i for i in keep])
+    """x-z bending plane: x of the nodes in ``keep`` (others pinned), all slopes φx."""
+    idx = plane_dofs(nnode, M.shape[0], "x")
+    idx = np.r_[idx[list(keep)], idx[nnode:]]
     return M[np.ix_(idx, idx)], K[np.ix_(idx, idx)]
 
 
@@ -122,16 +126,29 @@ def test_element_rigid_modes_are_rigid_motions():
         assert abs(v @ K @ v) < 1e-9 * np.abs(K).max()
 
 
-def test_condensed_shaft_keeps_five_rigid_modes():
-    M, K, z = shaft_matrices(SHAFT)
-    assert M.shape == (12, 12) and np.allclose(z, [0, 0.15, 0.3, 0.5])
+@pytest.mark.parametrize("shaft,size", [(GUYAN, 12), (SHAFT, 20)])
+def test_shaft_keeps_five_rigid_modes(shaft, size):
+    """Condensed (12 DOF) or unreduced (12 observable + 8 slopes) shaft of 3 elements."""
+    M, K, z = shaft_matrices(shaft)
+    assert M.shape == (size, size) and np.allclose(z, [0, 0.15, 0.3, 0.5])
     ev = np.linalg.eigvalsh(K)
     assert np.sum(np.abs(ev) < 1e-9 * ev.max()) == 5
     assert np.linalg.eigvalsh(M).min() > 0
     # total translational mass is the shaft's mass ρ A L (a rigid translation)
-    e = np.zeros(12)
-    e[0::3] = 1.0
+    e = np.zeros(size)
+    e[0:12:3] = 1.0
     assert e @ M @ e == pytest.approx(SEC.density * SEC.area * 0.5, rel=1e-12)
+
+
+def test_unreduced_shaft_is_the_assembled_element_reordered():
+    """``shaft_matrices`` of the default model is the node-by-node assembly, with
+    [x, y, θz] of every node first and [φx, φy] after (a permutation, nothing lost)."""
+    M, K, z = shaft_matrices(SHAFT)
+    Ma, Ka, _ = assemble_shaft(z, SEC)
+    order = [5 * i + j for i in range(4) for j in range(3)] + [5 * i + j for i in range(4)
+                                                               for j in (3, 4)]
+    np.testing.assert_array_equal(M, Ma[np.ix_(order, order)])
+    np.testing.assert_array_equal(K, Ka[np.ix_(order, order)])
 
 
 def test_node_positions_put_the_gear_on_a_node():
@@ -229,7 +246,7 @@ def test_thirty_elements_match_the_timoshenko_continuum_on_bearings(mass, expect
     from gearvib.model.shaft_element import shaft_matrices
 
     M, K, z = shaft_matrices(ShaftParams(n_elements=30))
-    idx = np.arange(0, M.shape[0], 3)  # x DOF of every node
+    idx = plane_dofs(z.size, M.shape[0], "x")  # x of every node, then the slopes φx
     M, K = M[np.ix_(idx, idx)].copy(), K[np.ix_(idx, idx)].copy()
     for end in (int(np.argmin(z)), int(np.argmax(z))):
         K[end, end] += 1e8

@@ -113,9 +113,14 @@ def test_crack_envelope_spectrum_grows_with_severity():
         x = _antialiased(simulate(duration=T_WIN, fs=5 * FS, crack=d), "node4_y")
         env = np.abs(hilbert(x - x.mean()))
         a, f, A = _amp(env, FS, [F_ROT, 2 * F_ROT, 3 * F_ROT])
-        if d > 0:  # an impulse train once per revolution: a flat comb on k f_rot
+        if d > 0:  # an impulse train once per revolution: a comb on k f_rot
             low = (f > 2) & (f < 100)
-            assert a[0] > 0.5 * A[low].max() and a[0] > 20 * np.median(A[low])
+            # the strongest low-band envelope line is a harmonic of f_rot (the comb's
+            # shape depends on the modes near the Gmf harmonics: flat with the
+            # condensed shafts, rising towards 10 f_rot with the exact ones)
+            f_top = f[low][np.argmax(A[low])]
+            assert abs(f_top / F_ROT - round(f_top / F_ROT)) < 1e-6
+            assert a[0] > 20 * np.median(A[low])
         lines.append(a)
     lines = np.array(lines)
     assert np.all(np.diff(lines, axis=0) > 0)  # monotonic in δ, at f_rot and harmonics
@@ -152,7 +157,11 @@ def test_mill_torque_fluctuation_does_not_drift():
     p = GearboxParams(loads=LoadParams(mill_torque="full"))
     r = simulate(p, duration=0.3, fs=FS, mill_forces=mf)
     model = assemble(p)
-    q = r.displacement @ (model.mass @ model.rigid_mode)  # rigid-body coordinate
+    # rigid-body coordinate; the response holds the 24 observable DOF, and M φ_r has
+    # no entry on the internal slopes (φ_r is pure θz, torsion and bending uncoupled)
+    Mphi = model.mass @ model.rigid_mode
+    assert np.all(Mphi[model.n_observed:] == 0.0)
+    q = r.displacement @ Mphi[: model.n_observed]
     assert np.max(np.abs(q)) < 1e-9 * np.max(np.abs(r.displacement)) * np.sqrt(
         model.rigid_mode @ model.mass @ model.rigid_mode)
 
