@@ -141,6 +141,7 @@ def main(argv: list[str] | None = None) -> None:
         "n_dof_without_axial": len(f_all),
         "axial_coupling_relative": coupling,
         "frequencies_hz": below,
+        "frequencies_below_10khz_hz": [f for f in f_all if f < 10000.0],
         "uncoupled_input_shaft_hz": [f for f in f_in if f < F_MAX],
         "uncoupled_output_shaft_hz": [f for f in f_out if f < F_MAX],
         "node_positions_m": [float(z) for z in multi.rotors["driving"].nodes_pos],
