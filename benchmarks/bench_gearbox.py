@@ -14,6 +14,11 @@
 
 Prints steps/s, simulated seconds per wall second, the ratio to the
 baseline and peak memory (tracemalloc, plus the process's max RSS).
+
+Shaft models (issue 9 item 6): ``simulate`` of 2 s at 20 kHz (crack 30 %,
+default sub-stepping), best of 3 in this process, with the default unreduced
+Timoshenko shafts (40 DOF) against the condensed ``timoshenko_guyan`` (24 DOF,
+the model of every earlier timing); goal: within 2.5x.
 Run: ``.venv/bin/python benchmarks/bench_gearbox.py``
 """
 
@@ -28,11 +33,28 @@ import numpy as np
 
 from gearvib.model import GearboxParams, simulate
 from gearvib.model.newmark import initial_acceleration, newmark_reference
-from gearvib.model.params import SolverParams
+from gearvib.model.params import InputShaftParams, OutputShaftParams, SolverParams
 from gearvib.model.simulate import prepare, solve
 
 DURATION, FS = 10.0, 20000.0
 BASELINE_STEPS = 20000
+
+
+def shaft_model_speed(repeat: int = 3) -> dict[str, float]:
+    """Best-of-``repeat`` wall time [s] of ``simulate`` (2 s, 20 kHz) per shaft model."""
+    guyan = replace(GearboxParams(), input_shaft=InputShaftParams(model="timoshenko_guyan"),
+                    output_shaft=OutputShaftParams(model="timoshenko_guyan"))
+    kw = dict(rpm=500.0, duration=2.0, fs=FS, crack=0.3, eccentricity=1e-6)
+    out = {}
+    for name, p in (("timoshenko_guyan", guyan), ("timoshenko", GearboxParams())):
+        simulate(p, duration=0.01, fs=FS)  # compile / warm
+        walls = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            simulate(p, **kw)
+            walls.append(time.perf_counter() - t0)
+        out[name] = min(walls)
+    return out
 
 
 def main() -> None:
@@ -66,6 +88,7 @@ def main() -> None:
     base = time.perf_counter() - t0
     base_rate = n / base
     fast = solve(replace(prob, loads=prob.loads[:n], dk=prob.dk[:n]))
+    xr = xr[:, : m.n_observed]  # solve() records the observable DOF
     err = np.max(np.abs(fast.displacement - xr)) / np.max(np.abs(xr))
 
     t0 = time.perf_counter()
@@ -74,7 +97,8 @@ def main() -> None:
     d_steps, d_loop = default.info["solver_steps"], default.info["wall_time_s"]
 
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(f"gearbox benchmark: {DURATION:g} s at fs = {FS:g} Hz, {m.n_dof} DOF, crack 0.3")
+    print(f"gearbox benchmark: {DURATION:g} s at fs = {FS:g} Hz, {m.n_dof} DOF "
+          f"({m.n_observed} observable), crack 0.3")
     print(f"  fast, 1 step/sample : {steps} steps, loop {loop:.3f} s -> {fast_rate:,.0f} steps/s, "
           f"{DURATION / loop:.1f} simulated s per wall s (whole call {total:.2f} s: "
           f"{DURATION / total:.1f} s/s)")
@@ -90,6 +114,11 @@ def main() -> None:
           f"process max RSS {rss:.0f} MB")
     print(f"  goals: >= 400,000 steps/s [{'ok' if fast_rate >= 4e5 else 'MISSED'}], "
           f"< 200 MB [{'ok' if peak < 200 * 2**20 else 'MISSED'}]")
+    sm = shaft_model_speed()
+    ratio = sm["timoshenko"] / sm["timoshenko_guyan"]
+    print(f"  shaft models, simulate 2 s at 20 kHz (best of 3): condensed "
+          f"{sm['timoshenko_guyan']:.3f} s, unreduced {sm['timoshenko']:.3f} s -> "
+          f"{ratio:.2f}x [{'ok' if ratio <= 2.5 else 'MISSED'} <= 2.5x]")
 
 
 if __name__ == "__main__":

@@ -10,9 +10,12 @@ from gearvib.errors import check_int, check_range
 COMMAND = "modes"
 HELP = "natural frequencies [Hz] and mode descriptions at the mean mesh stiffness"
 DESCRIPTION = """\
-Natural frequencies [Hz] of the assembled 24-DOF gearbox (undamped, at the
-mean mesh stiffness k_m unless --mesh-stiffness is given), each with a short
-description (lateral x / y or torsional, which shaft, mesh share).
+Natural frequencies [Hz] of the assembled gearbox (undamped, at the mean
+mesh stiffness k_m unless --mesh-stiffness is given), each with a short
+description (lateral x / y or torsional, which shaft, mesh share). The
+default unreduced Timoshenko shafts carry 24 observable DOF (x, y, θz at 8
+nodes) plus 16 internal bending slopes; shaft.model = "timoshenko_guyan" in
+--config gives the paper's condensed 24-DOF model.
 
   gearvib modes --json
 """
@@ -41,13 +44,16 @@ def run(args: argparse.Namespace) -> int:
     model = assemble(params)
     res = natural_frequencies(model=model, mesh_stiffness=args.mesh_stiffness)
     d = res.to_dict(args.count)
-    d.update({"n_dof": model.n_dof, "contact_ratio": model.contact_ratio,
+    d.update({"n_dof": model.n_dof, "n_observed": model.n_observed,
+              "shaft_models": [params.input_shaft.model, params.output_shaft.model],
+              "contact_ratio": model.contact_ratio,
               "pinion_node": model.pinion_node, "wheel_node": model.wheel_node,
               "gear_ratio": model.gear_ratio})
     if args.json:
         common.emit_json(d)
         return 0
-    print(f"{model.n_dof} DOF, mesh stiffness {res.mesh_stiffness:.4g} N/m, "
+    print(f"{model.n_dof} DOF ({model.n_observed} observable), shafts "
+          f"{params.input_shaft.model}, mesh stiffness {res.mesh_stiffness:.4g} N/m, "
           f"contact ratio {model.contact_ratio:.4f}")
     for m in d["modes"]:
         print(f"{m['index']:3d}  {m['frequency_hz']:10.2f} Hz  {m['description']}")

@@ -111,7 +111,9 @@ def natural_frequencies(
         K = K + (float(mesh_stiffness) - km) * np.outer(m.sigma, m.sigma)
         km = float(mesh_stiffness)
     w2, V = eigh(K, m.mass)
-    w2 = np.clip(w2, 0.0, None)
+    # eigenvalues within the round-off floor (1e-12 of the largest) are rigid-body
+    # motions: exactly 0 Hz, not sqrt(noise)
+    w2 = np.where(w2 < 1e-12 * np.abs(w2).max(), 0.0, w2)
     freqs = np.sqrt(w2) / (2 * np.pi)
     ninput = sum(1 for s in m.node_shaft if s == "input")
     nobs = m.n_observed

@@ -5,12 +5,20 @@ Equation of motion (Eq. 18 with the mesh term split off)::
     M ẍ + C ẋ + (K̄ + Δk(t) σσᵀ) x = B u(t)
 
 Newmark's scheme with γ, β (the paper's "α = 1/2, β = 1/4": average
-acceleration, unconditionally stable, no numerical damping). Each step solves
-(A + Δk_{n+1} σσᵀ) x_{n+1} = r_{n+1} with the constant effective matrix
-A = K̄ + M/(β dt²) + γ C/(β dt). A is inverted once; the rank-one mesh term is
-handled by the Sherman-Morrison formula
+acceleration, unconditionally stable, no numerical damping), in its
+acceleration form (Newmark 1959, doi:10.1061/JMCEA3.0000098; Géradin &
+Rixen, *Mechanical Vibrations*, §7.3): with the predictors
+x̃ = x + dt ẋ + dt²(1/2 - β) ẍ and ṽ = ẋ + dt (1 - γ) ẍ, each step solves
 
-    x = y - Δk (σᵀy) / (1 + Δk σᵀu) u,   y = A⁻¹ r,  u = A⁻¹ σ,
+    (S + β dt² Δk_{n+1} σσᵀ) ẍ_{n+1} = B u_{n+1} - C ṽ - (K̄ + Δk_{n+1} σσᵀ) x̃,
+    S = M + γ dt C + β dt² K̄,
+
+then x_{n+1} = x̃ + β dt² ẍ_{n+1}, ẋ_{n+1} = ṽ + γ dt ẍ_{n+1} — the same
+scheme as the displacement form (A x = r, A = K̄ + M/(β dt²) + γ C/(β dt)),
+with two n x n products per step instead of three. S is inverted once; the
+rank-one mesh term is handled by the Sherman-Morrison formula
+
+    ẍ = z - c (σᵀz) / (1 + c σᵀu) u,   c = β dt² Δk,  u = S⁻¹ σ,
 
 so no matrix is factorised inside the loop. The loop is compiled with numba.
 :func:`newmark_reference` is the straightforward loop calling
@@ -56,46 +64,56 @@ def newmark_constants(dt: float, gamma: float = 0.5, beta: float = 0.25) -> tupl
 
 
 @numba.njit(cache=True, fastmath=True)
-def _newmark_kernel(Hx, Hv, Ha, GB, u, sigma, su, dk, loads, x, v, a,
-                    a0, a2, a3, dt, gamma, every, out_x, out_v, out_a, rec0, want_v):
+def _newmark_kernel(GK, GC, GB, u, sigma, su, dk, loads, x, v, a,
+                    bdt2, gdt, dt, gamma, beta, every, out_x, out_v, out_a, rec0, want_v):
     """Advance ``loads.shape[0]`` steps in place; record every ``every`` steps.
 
-    Records the first ``out_x.shape[1]`` DOF (the observable ones).
-
-    y = Hx x + Hv v + Ha a + GB l  (= A⁻¹ r), then Sherman-Morrison with
-    u = A⁻¹σ, su = σᵀu. Returns the number of records written.
+    Acceleration form: predictors x̃ = x + dt v + dt²(1/2 - β) a,
+    ṽ = v + dt (1 - γ) a; then S a' = B l - C ṽ - (K + Δk σσᵀ)(x̃ + β dt² a')
+    with S = M + γ dt C + β dt² K, i.e. z = S⁻¹(B l - C ṽ - K x̃) - Δk (σᵀx̃) u
+    and Sherman-Morrison a' = z - c (σᵀz) / (1 + c σᵀu) u, c = β dt² Δk,
+    u = S⁻¹σ. Two n x n products per step (GK = S⁻¹K, GC = S⁻¹C). Records the
+    first ``out_x.shape[1]`` DOF (the observable ones).
     """
     n = x.size
     m = loads.shape[1]
     nsteps = loads.shape[0]
     nr = out_x.shape[1]
-    y = np.empty(n)
-    xn = np.empty(n)
+    xt = np.empty(n)
+    vt = np.empty(n)
+    z = np.empty(n)
+    h1 = dt * dt * (0.5 - beta)
+    h2 = dt * (1.0 - gamma)
     rec = rec0
     for step in range(nsteps):
         for i in range(n):
+            xt[i] = x[i] + dt * v[i] + h1 * a[i]
+            vt[i] = v[i] + h2 * a[i]
+        for i in range(n):
             acc = 0.0
             for j in range(n):
-                acc += Hx[i, j] * x[j] + Hv[i, j] * v[j] + Ha[i, j] * a[j]
+                acc -= GK[i, j] * xt[j] + GC[i, j] * vt[j]
             for j in range(m):
                 acc += GB[i, j] * loads[step, j]
-            y[i] = acc
+            z[i] = acc
         d = dk[step]
         if d != 0.0:
-            sy = 0.0
+            sx = 0.0
             for i in range(n):
-                sy += sigma[i] * y[i]
-            c = d * sy / (1.0 + d * su)
+                sx += sigma[i] * xt[i]
             for i in range(n):
-                xn[i] = y[i] - c * u[i]
-        else:
+                z[i] -= d * sx * u[i]
+            sz = 0.0
             for i in range(n):
-                xn[i] = y[i]
+                sz += sigma[i] * z[i]
+            c = bdt2 * d
+            f = c * sz / (1.0 + c * su)
+            for i in range(n):
+                z[i] -= f * u[i]
         for i in range(n):
-            an = a0 * (xn[i] - x[i]) - a2 * v[i] - a3 * a[i]
-            v[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an)
-            a[i] = an
-            x[i] = xn[i]
+            a[i] = z[i]
+            x[i] = xt[i] + bdt2 * z[i]
+            v[i] = vt[i] + gdt * z[i]
         if (step + 1) % every == 0:
             for i in range(nr):
                 out_x[rec, i] = x[i]
@@ -195,13 +213,10 @@ def newmark(
     _check_system(M, C, K, B, loads, sigma, dk, x0, v0)
     if not (np.isfinite(dt) and dt > 0):
         raise ParameterError("dt", dt, "must be a finite number > 0 s")
-    a0, a1, a2, a3, a4, a5 = newmark_constants(dt, gamma, beta)
-    A = K + a0 * M + a1 * C
-    G = np.linalg.inv(A)
-    GM, GC = G @ M, G @ C
-    Hx = np.ascontiguousarray(a0 * GM + a1 * GC)
-    Hv = np.ascontiguousarray(a2 * GM + a4 * GC)
-    Ha = np.ascontiguousarray(a3 * GM + a5 * GC)
+    bdt2, gdt = beta * dt * dt, gamma * dt
+    G = np.linalg.inv(M + gdt * C + bdt2 * K)
+    GK = np.ascontiguousarray(G @ K)
+    GC = np.ascontiguousarray(G @ C)
     GB = np.ascontiguousarray(G @ B)
     u = G @ sigma
     su = float(sigma @ u)
@@ -222,8 +237,8 @@ def newmark(
     done = 0
     while done < nsteps:
         stop = min(nsteps, done + chunk)
-        rec = _newmark_kernel(Hx, Hv, Ha, GB, u, sigma, su, dk[done:stop], loads[done:stop],
-                              x, v, acc, a0, a2, a3, dt, gamma, record_every,
+        rec = _newmark_kernel(GK, GC, GB, u, sigma, su, dk[done:stop], loads[done:stop],
+                              x, v, acc, bdt2, gdt, dt, gamma, beta, record_every,
                               out_x, out_v, out_a, rec, with_velocity)
         done = stop
         if callback is not None:

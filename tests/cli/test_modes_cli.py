@@ -15,7 +15,9 @@ def test_modes_json(capsys):
     assert rc == 0 and out.count("\n") == 1
     d = json.loads(out)
     f = np.array([m["frequency_hz"] for m in d["modes"]])
-    assert f.size == 24 and np.all(np.diff(f) >= 0)
+    # unreduced shafts: 24 observable DOF + 16 internal slopes -> 40 modes
+    assert d["n_observed"] == 24 and d["n_dof"] == 40
+    assert f.size == d["n_dof"] and np.all(np.diff(f) >= 0)
     assert f[0] < 1e-3 and "rigid" in d["modes"][0]["description"]
     assert all(isinstance(m["description"], str) and m["description"] for m in d["modes"])
     assert d["pinion_node"] == 4 and d["wheel_node"] == 5
