@@ -1,4 +1,4 @@
-"""Parameters of the 24-DOF gearbox model, as small frozen dataclasses.
+"""Parameters of the gearbox model (24 observable DOF), as small frozen dataclasses.
 
 Every field carries its unit and its source: *paper* means the specification
 paper (Tables 2-4, §3.1, §4.2); *choice* means the paper gives no value and
