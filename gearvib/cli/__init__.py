@@ -41,6 +41,10 @@ The chain, one way: mill -> forces -> gearbox -> signals -> indicators.
   gearvib simulate --mill-forces forces.npz --crack 0.3 --out signals.npz
   gearvib indicators signals.npz --channel node4_y --rpm 500 --teeth 66
   gearvib plot signals.npz --kind envelope-stft --out stft.png
+The paper's question, one signal per case of a design:
+  gearvib dataset generate --design datasets/paper.toml --out paper-ds --quick
+  gearvib tables paper-ds              # Tables 6-8 beside the paper's
+  gearvib report                       # all of it, into report/ (make run)
 SI units throughout; every command takes --config FILE (see 'gearvib config show').
 """
 
