@@ -45,7 +45,8 @@ The paper's question, one signal per case of a design:
   gearvib dataset generate --design datasets/paper.toml --out paper-ds --quick
   gearvib tables paper-ds              # Tables 6-8 beside the paper's
   gearvib report                       # all of it, into report/ (make run)
-SI units throughout; the physics and diagnostics commands take --config FILE (see 'gearvib config show'),
+SI units throughout; the physics and diagnostics commands take --config FILE
+(see 'gearvib config show'),
 a dataset design takes any of its keys.
 """
 
