@@ -1,0 +1,104 @@
+"""Impulsive statistics of the drum force, embedded engine against Yade (issue 9, item 7).
+
+For each ball diameter D_b and seed: the paper's drum (D = 0.8 m, L = 0.4 m,
+default lifter liner), F_r = 30 %, 0.6 C_s, both engines single-threaded from
+the same packing, same dt, same output_rate (box-filtered samples), settle
+0.3 s, warm-up 0.7 s, 1 s recorded; the figures of
+:func:`gearvib.mill.impulse.impulsive_statistics` (kurtosis, peak/σ and
+4σ-excursion rate of F_x, F_y, |F|) and σ(F_x), σ(F_y), CAF, power.
+
+    python tools/impulse_stats.py --sizes 0.05,0.09,0.12 --seeds 0,1,2
+    python tools/impulse_stats.py --sizes 0.03 --seeds 0 --merge   # add to the file
+
+writes (atomically) ``tests/mill/data/impulse_stats.json`` with Yade's version,
+the command, the commit and every per-seed figure; with ``--merge`` the runs
+are added to those already in the file. tests/mill/test_impulse_stats.py
+reads it; docs/yade.md ("Impulsive character of the drum force") has the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+OUT = Path(__file__).resolve().parents[1] / "tests" / "mill" / "data" / "impulse_stats.json"
+SETTLE, WARMUP, DURATION = 0.3, 0.7, 1.0  # [s]
+FILL, SPEED = 0.30, 0.6  # [-], [C_s]
+
+
+def one_run(d_b: float, seed: int, engine: str) -> dict:
+    """Figures of one run at ball diameter ``d_b`` [m] (SI units, see module docstring)."""
+    import numpy as np
+
+    from gearvib.mill import MillScene, RunSettings, run_mill
+    from gearvib.mill.impulse import result_impulsive_statistics
+    from gearvib.mill.scene import OperatingPoint
+
+    scene = MillScene(operating=OperatingPoint(fill=FILL, speed=SPEED, ball_diameter=d_b))
+    settings = RunSettings(duration=DURATION, settle_time=SETTLE, warmup=WARMUP, seed=seed,
+                           threads=1)
+    kw = {} if engine == "embedded" else {"progress": False}
+    t0 = time.perf_counter()
+    res = run_mill(scene, settings, engine=engine, **kw)
+    wall = time.perf_counter() - t0
+    row = {"engine": engine, "ball_diameter": d_b, "seed": seed, "n_balls": res.n_balls,
+           "dt": res.dt, "output_rate": settings.output_rate, "wall_seconds": wall,
+           **result_impulsive_statistics(res),
+           "force_x_std": float(np.std(res.force_x)), "force_y_std": float(np.std(res.force_y)),
+           "caf": res.caf, "power": res.power}
+    if engine == "yade":
+        row["yade_version"] = res.meta.get("yade_version", "")
+    return row
+
+
+def main(argv: list[str] | None = None) -> None:
+    from gearvib.io import _jsonable, atomic_path, code_version
+    from gearvib.mill import yade as gy
+
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default="0.05,0.09,0.12", help="ball diameters [m]")
+    ap.add_argument("--seeds", default="0,1,2")
+    ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--merge", action="store_true", help="add to the runs already in --out")
+    a = ap.parse_args(argv)
+    sizes = [float(s) for s in a.sizes.split(",")]
+    seeds = [int(s) for s in a.seeds.split(",")]
+    inst = gy.require_yade()
+    runs: list[dict] = []
+    commands: list[str] = []
+    if a.merge and a.out.is_file():
+        old = json.loads(a.out.read_text())
+        runs = old["runs"]
+        commands = old["commands"]
+    commands.append("python tools/impulse_stats.py " + " ".join(argv or sys.argv[1:]))
+    for d in sizes:
+        for s in seeds:
+            for eng in ("embedded", "yade"):
+                row = one_run(d, s, eng)
+                row["code_version"] = code_version()
+                runs = [r for r in runs if (r["engine"], r["ball_diameter"], r["seed"])
+                        != (eng, d, s)] + [row]
+                print(f"{eng:8s} D_b={d * 1000:.0f} mm seed {s}: kurt_x {row['kurtosis_x']:.2f} "
+                      f"kurt_y {row['kurtosis_y']:.2f} kurt|F| {row['kurtosis_mag']:.2f} "
+                      f"peak/s_x {row['peak_sigma_x']:.2f} exc_x {row['excursion_rate_x']:.1f}/s"
+                      f" ({row['wall_seconds']:.0f} s)", flush=True)
+    doc = {"what": "impulsive statistics of the drum force, embedded engine vs Yade "
+                   "(gearvib.mill.impulse.impulsive_statistics); SI units, rates in 1/s",
+           "yade_version": inst.version, "commands": commands,
+           "scene": {"drum_diameter": 0.8, "drum_length": 0.4, "fill": FILL, "speed": SPEED,
+                     "liner": "default (24 sloped lifter bars)"},
+           "settings": {"settle_time": SETTLE, "warmup": WARMUP, "duration": DURATION,
+                        "output_rate": 10000.0, "threads": 1},
+           "runs": sorted(runs, key=lambda r: (r["ball_diameter"], r["seed"], r["engine"]))}
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(a.out) as tmp:
+        Path(tmp).write_text(json.dumps(_jsonable(doc), indent=1) + "\n")
+    print("wrote", a.out)
+
+
+if __name__ == "__main__":
+    main()
