@@ -51,7 +51,34 @@ def one_run(d_b: float, seed: int, engine: str) -> dict:
            "caf": res.caf, "power": res.power}
     if engine == "yade":
         row["yade_version"] = res.meta.get("yade_version", "")
+        row["duplicate_force_rms"] = res.meta.get("yade_duplicate_force_rms", [])
     return row
+
+
+FIGURES = ("kurtosis_x", "kurtosis_y", "kurtosis_mag", "peak_sigma_x", "peak_sigma_y",
+           "peak_sigma_mag", "excursion_rate_x", "excursion_rate_y", "excursion_rate_mag",
+           "force_x_std", "force_y_std", "caf")
+
+
+def table(doc: dict) -> str:
+    """Markdown table of the seed means ± standard deviation over the seeds, per D_b."""
+    import numpy as np
+
+    sizes = sorted({r["ball_diameter"] for r in doc["runs"]})
+    lines = ["| D_b [mm] | seeds | figure | embedded | Yade | Yade/emb |",
+             "|---|---|---|---:|---:|---:|"]
+    for d in sizes:
+        rows = {e: [r for r in doc["runs"] if r["ball_diameter"] == d and r["engine"] == e]
+                for e in ("embedded", "yade")}
+        seeds = sorted({r["seed"] for r in rows["yade"]} & {r["seed"] for r in rows["embedded"]})
+        for f in FIGURES:
+            v = {e: np.array([r[f] for r in rows[e] if r["seed"] in seeds]) for e in rows}
+            m = {e: v[e].mean() for e in v}
+            sd = {e: v[e].std(ddof=1) if v[e].size > 1 else float("nan") for e in v}
+            lines.append(f"| {d * 1000:.0f} | {len(seeds)} | {f} | {m['embedded']:.3g} ± "
+                         f"{sd['embedded']:.2g} | {m['yade']:.3g} ± {sd['yade']:.2g} | "
+                         f"{m['yade'] / m['embedded']:.3f} |")
+    return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -64,7 +91,26 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", default="0,1,2")
     ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--merge", action="store_true", help="add to the runs already in --out")
+    ap.add_argument("--table", action="store_true", help="print the table of --out and stop")
+    ap.add_argument("--add", type=Path, nargs="*", default=[],
+                    help="merge the runs and commands of these files into --out and stop")
     a = ap.parse_args(argv)
+    if a.table:
+        print(table(json.loads(a.out.read_text())))
+        return
+    if a.add:
+        doc = json.loads(a.out.read_text())
+        for extra in a.add:
+            more = json.loads(extra.read_text())
+            keys = {(r["engine"], r["ball_diameter"], r["seed"]) for r in more["runs"]}
+            doc["runs"] = sorted([r for r in doc["runs"] if (r["engine"], r["ball_diameter"],
+                                                             r["seed"]) not in keys]
+                                 + more["runs"],
+                                 key=lambda r: (r["ball_diameter"], r["seed"], r["engine"]))
+            doc["commands"] += more["commands"]
+        with atomic_path(a.out) as tmp:
+            Path(tmp).write_text(json.dumps(_jsonable(doc), indent=1) + "\n")
+        return
     sizes = [float(s) for s in a.sizes.split(",")]
     seeds = [int(s) for s in a.seeds.split(",")]
     inst = gy.require_yade()

@@ -57,18 +57,6 @@ def _one(x: np.ndarray, rate: float, k: float) -> tuple[float, float, float]:
     return kurt, peak, starts / (x.size / rate)
 
 
-def excursion_count(x: Any, threshold_sigma: float = EXCURSION_SIGMA) -> int:
-    """Number of maximal runs of samples with ``|x − x̄| > threshold_sigma · σ`` [-]."""
-    a = np.asarray(x, dtype=float).ravel()
-    check_range("threshold_sigma", threshold_sigma, 0.0, None, low_inclusive=False)
-    d = a - a.mean()
-    s = float(np.std(a))
-    above = np.abs(d) > threshold_sigma * s
-    if a.size == 0 or not s > 0:
-        return 0
-    return int(above[0]) + int(np.count_nonzero(above[1:] & ~above[:-1]))
-
-
 def impulsive_statistics(force_x: Any, force_y: Any, rate: float,
                          threshold_sigma: float = EXCURSION_SIGMA) -> dict[str, float]:
     """Kurtosis, peak/σ and 4σ-excursion rate of F_x, F_y and |F| (module docstring).

@@ -660,6 +660,11 @@ def _to_result(scene: MillScene, settings: RunSettings, params: dict[str, Any],
         "yade_script_seconds": float(out["wall_seconds"]),
         "yade_record_seconds": float(out["record_seconds"]),
         "yade_switched_off_contacts": int(out["dedupe_counts"][0]),
+        # drum force of the duplicate facet contacts during the steps before the
+        # one-contact-per-patch pass switched them off (x, y interval means, RMS) [N]
+        "yade_duplicate_force_rms": (
+            np.sqrt(np.mean(out["duplicate_force"][:, :2] ** 2, axis=0)).tolist()
+            if "duplicate_force" in out else []),
         "probe_rate": 1.0 / (int(params["probe_every"]) * dt),
         "contact_parameters": {"ball_ball": params["ball_ball"], "ball_wall": params["ball_wall"]},
         "yade_materials": {"balls": out["material_ball"].tolist(),

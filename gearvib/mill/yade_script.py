@@ -264,6 +264,28 @@ def main(argv):
     switched_off = set()  # (drum body id, ball id)
     n_off = [0, 0]  # [switch-offs, balls with several drum contacts seen]
 
+    # while recording: the drum force of the duplicates switched off by each pass
+    # (they acted during the steps since the last pass), x, y, z [N] and their count
+    dup_on = [False]
+    dup_acc = [0.0, 0.0, 0.0, 0.0]
+
+    def contact_force(I):
+        # force of the drum on the ball of a ball-drum contact: F_n + F_s + the shear
+        # dashpot cs v_s of a sticking contact (rebuilt, as in probe())
+        ph = I.phys
+        fn = ph.normalForce
+        fs = ph.shearForce
+        f = fn + fs
+        if bw["cs"] > 0.0 and fs.norm() < bw["mu"] * fn.norm() * (1.0 - 1e-12):
+            st = bodies[I.id2].state
+            cp = I.geom.contactPoint
+            nrm = I.geom.normal
+            w = rot.angularVelocity
+            v_ball = st.vel + st.angVel.cross(cp - st.pos)
+            rel = type(cp)(-w * cp[1], w * cp[0], 0.0) - v_ball
+            f = f + bw["cs"] * (rel - nrm.dot(rel) * nrm)
+        return f
+
     def dedupe():
         per_ball = {}
         for d in drum_range:
@@ -294,6 +316,14 @@ def main(argv):
                         ph.kn, ph.cn, ph.ks, ph.cs = on_consts
                         turned_on.append(ph)
                 elif key not in switched_off:
+                    if dup_on[0]:
+                        # this duplicate acted during the step just done (it was
+                        # created, or was the kept one, then): its force on the drum
+                        f = contact_force(I)
+                        dup_acc[0] -= f[0]
+                        dup_acc[1] -= f[1]
+                        dup_acc[2] -= f[2]
+                        dup_acc[3] += 1.0
                     switched_off.add(key)
                     handed.append(ph.shearForce)
                     ph.kn = ph.cn = ph.ks = ph.cs = 0.0
@@ -394,6 +424,8 @@ def main(argv):
     wall_ends = "end_faces" not in data or not len(data["end_faces"])
     # per sample: Fx,Fy,Fz shell, Fx,Fy,Fz ends, Tz shell, Tz ends (interval means)
     rec = np.zeros((n_samples, 8))
+    dup_rec = np.zeros((n_samples, 4))  # duplicates' drum force x, y, z [N], count
+    dup_on[0] = True
     contacts = np.zeros((n_samples, 2), dtype=np.int64)  # ball-drum, ball-ball (last step)
     force_sum = np.zeros(n_samples)  # sum |F_c| over ball-drum contacts (probe, held)
     n_snap = (n_samples * rec_every - 1) // snap_every + 1 if snap_every > 0 else 0
@@ -448,6 +480,11 @@ def main(argv):
         t0 = clock()
         for a in range(8):
             rec[s, a] = acc[a] * inv
+        for a in range(3):
+            dup_rec[s, a] = dup_acc[a] * inv
+            dup_acc[a] = 0.0
+        dup_rec[s, 3] = dup_acc[3]
+        dup_acc[3] = 0.0
         n_real = interactions.countReal()
         contacts[s, 0] = last_nc
         contacts[s, 1] = n_real - last_nc
@@ -480,6 +517,7 @@ def main(argv):
         n_balls=np.int64(n_balls),
         n_facets=np.int64(len(shell_ids) + (0 if wall_ends else len(end_ids))),
         dedupe_counts=np.array(n_off, dtype=np.int64),
+        duplicate_force=dup_rec,
         material_ball=np.array([mat_ball[k] for k in ("kn", "cn", "ks", "cs")]),
         material_drum=np.array([mat_wall[k] for k in ("kn", "cn", "ks", "cs")]),
         phys_bb=np.array(phys.get("bb", (np.nan,) * 5), dtype=float),
