@@ -48,6 +48,9 @@ def one_run(d_b: float, seed: int, engine: str) -> dict:
            "dt": res.dt, "output_rate": settings.output_rate, "wall_seconds": wall,
            **result_impulsive_statistics(res),
            "force_x_std": float(np.std(res.force_x)), "force_y_std": float(np.std(res.force_y)),
+           # RMS of the change from one sample to the next: the record's chatter [N]
+           "force_x_diff_rms": float(np.sqrt(np.mean(np.diff(res.force_x) ** 2))),
+           "force_y_diff_rms": float(np.sqrt(np.mean(np.diff(res.force_y) ** 2))),
            "caf": res.caf, "power": res.power}
     if engine == "yade":
         row["yade_version"] = res.meta.get("yade_version", "")
@@ -57,7 +60,8 @@ def one_run(d_b: float, seed: int, engine: str) -> dict:
 
 FIGURES = ("kurtosis_x", "kurtosis_y", "kurtosis_mag", "peak_sigma_x", "peak_sigma_y",
            "peak_sigma_mag", "excursion_rate_x", "excursion_rate_y", "excursion_rate_mag",
-           "force_x_std", "force_y_std", "caf")
+           "excursion_rate_raw_x", "excursion_rate_raw_y", "excursion_rate_raw_mag",
+           "force_x_std", "force_y_std", "force_x_diff_rms", "force_y_diff_rms", "caf")
 
 
 def table(doc: dict) -> str:
@@ -72,7 +76,8 @@ def table(doc: dict) -> str:
                 for e in ("embedded", "yade")}
         seeds = sorted({r["seed"] for r in rows["yade"]} & {r["seed"] for r in rows["embedded"]})
         for f in FIGURES:
-            v = {e: np.array([r[f] for r in rows[e] if r["seed"] in seeds]) for e in rows}
+            v = {e: np.array([r.get(f, np.nan) for r in rows[e] if r["seed"] in seeds])
+                 for e in rows}
             m = {e: v[e].mean() for e in v}
             sd = {e: v[e].std(ddof=1) if v[e].size > 1 else float("nan") for e in v}
             lines.append(f"| {d * 1000:.0f} | {len(seeds)} | {f} | {m['embedded']:.3g} ± "

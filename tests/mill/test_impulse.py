@@ -25,6 +25,7 @@ def test_gaussian_series_kurtosis_three_and_excursion_rate_of_the_tail():
     expected = p * rate  # [1/s]; ~254 excursions in the 400 s record
     assert s["excursion_rate_x"] == pytest.approx(expected, rel=0.15)
     assert s["excursion_rate_y"] == pytest.approx(expected, rel=0.15)
+    assert s["excursion_rate_raw_x"] == pytest.approx(expected, rel=0.15)
     # the largest of n Gaussian samples lies near sqrt(2 ln n) sigma
     assert s["peak_sigma_x"] == pytest.approx(math.sqrt(2.0 * math.log(n)), rel=0.12)
 
@@ -67,3 +68,16 @@ def test_a_wide_spike_is_one_excursion_and_the_magnitude_is_hypot():
 def test_bad_input_raises(kw):
     with pytest.raises(ParameterError):
         impulsive_statistics(**kw)
+
+
+def test_hold_off_merges_runs_closer_than_it():
+    """Two spikes 1 ms apart are one impact (hold-off 2 ms), 3 ms apart two."""
+    rate = 10000.0
+    x = np.zeros(20000)  # 2 s
+    x[[1000, 1010]] = 80.0  # 9 samples (0.9 ms) below the threshold between them
+    x[[9000, 9030]] = 80.0  # 29 samples (2.9 ms)
+    s = impulsive_statistics(x, np.cos(np.arange(x.size) * 0.3), rate)
+    assert s["excursion_rate_raw_x"] == pytest.approx(4 / 2.0)
+    assert s["excursion_rate_x"] == pytest.approx(3 / 2.0)
+    s0 = impulsive_statistics(x, np.cos(np.arange(x.size) * 0.3), rate, hold_off=0.0)
+    assert s0["excursion_rate_x"] == s0["excursion_rate_raw_x"] == pytest.approx(2.0)
