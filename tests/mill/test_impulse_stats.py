@@ -18,7 +18,7 @@ really differed (a difference beyond Z standard errors) the test fails.
 The excursion rate is counted with a 2-ms hold-off (runs closer than that are
 one impact, ``gearvib.mill.impulse``). Without it Yade counts more excursions
 at large D_b; the measured reason is the sample-to-sample chatter of Yade's
-record (1.5–2× the embedded engine's), which splits one impact into several
+record (1.1–2× the embedded engine's), which splits one impact into several
 runs: :func:`test_raw_excursion_gap_is_the_chatter_of_yades_record` asserts it.
 """
 
