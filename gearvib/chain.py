@@ -1,9 +1,9 @@
 """The chain as small pure stages: mill -> forces -> gearbox -> components -> indicators.
 
 Shaped like pvlib's ``ModelChain.run_model``: each stage is a pure function of
-a frozen record of its inputs, and :func:`run_case` chains them, filling a
-:class:`CaseResult`. ``gearvib report`` and ``gearvib dataset generate`` both
-call these stages; neither imports the other.
+a frozen record of its inputs (:class:`MillCase`, :class:`GearboxCase`), and a
+caller chains them. ``gearvib dataset generate`` calls them for every case,
+``gearvib report`` through the dataset; neither imports the other.
 
 Every stage result can be cached by a *content hash* of everything that
 affects it (its parameters, seeds and the code version): :class:`StageCache`.
@@ -38,7 +38,6 @@ import dataclasses
 import functools
 import hashlib
 import json
-import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -224,18 +223,6 @@ class Components:
         return float(np.max(np.abs(self.signal - total)) / scale)
 
 
-@dataclass
-class CaseResult:
-    """What :func:`run_case` filled in, stage by stage (pvlib ModelChain style)."""
-
-    mill: MillForces | None = None
-    mill_summary: dict[str, Any] = field(default_factory=dict)
-    components: Components | None = None
-    indicators: dict[str, dict[str, float]] = field(default_factory=dict)
-    timings: dict[str, float] = field(default_factory=dict)
-    cache_hits: list[str] = field(default_factory=list)
-
-
 # ---------------------------------------------------------------------------
 # the stages
 # ---------------------------------------------------------------------------
@@ -390,28 +377,3 @@ def indicators_stage(comp: Components, *, rpm: float, teeth: int, teeth_mate: in
         out[ch] = plain(indicators(comp.signal[i], comp.fs, rpm, teeth, teeth_mate=teeth_mate,
                                    cracked=cracked), nan_to_none=True)
     return out
-
-
-def run_case(mill: MillCase, gearbox: GearboxCase, *, cache: StageCache | None = None,
-             indicators: bool = False, progress: bool = False,
-             threads: int | None = None) -> CaseResult:
-    """mill -> components (-> indicators): one case end to end, with timings [s]."""
-    res = CaseResult()
-    t0 = time.perf_counter()
-    cache = cache or StageCache(None)
-    hits = sum(cache.hits.values())
-    res.mill, res.mill_summary = mill_stage(mill, cache=cache, threads=threads)
-    if sum(cache.hits.values()) > hits:
-        res.cache_hits.append("mill")
-    t1 = time.perf_counter()
-    res.components = components_stage(gearbox, res.mill, progress=progress)
-    t2 = time.perf_counter()
-    res.timings = {"mill_s": t1 - t0, "gearbox_s": t2 - t1}
-    if indicators:
-        p = gearbox.gearbox
-        cracked = "gear" if p.defects.cracked_gear == "input" else "mate"
-        res.indicators = indicators_stage(res.components, rpm=gearbox.rpm,
-                                          teeth=p.input_gear.teeth,
-                                          teeth_mate=p.output_gear.teeth, cracked=cracked)
-        res.timings["indicators_s"] = time.perf_counter() - t2
-    return res

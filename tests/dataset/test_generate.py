@@ -229,3 +229,30 @@ def test_info_json_and_export(tmp_path, no_mill, capsys):
                                   (c["healthy"] + c["crack"] + c["mill"] + c["noise"]).T)
     assert main(["dataset", "export", str(out), "--format", "csv", "--out",
                  str(out / "inside")]) == 2
+
+
+def test_indicators_stage_of_pure_gaussian_noise():
+    """A signal that is only Gaussian noise: kurtosis 3, crest near sqrt(2 ln N), RMS = σ."""
+    from gearvib.chain import Components, indicators_stage
+
+    rng = np.random.default_rng(4)
+    n, sigma = 20000, 2.0
+    noise = rng.normal(0.0, sigma, size=(2, n))
+    zero = np.zeros_like(noise)
+    comp = Components(channels=("node4_y", "node5_y"), fs=20000.0, healthy=zero, crack=zero,
+                      mill=zero, noise=noise, signal=noise)
+    ind = indicators_stage(comp, rpm=500.0, teeth=66, teeth_mate=59)
+    assert set(ind) == {"node4_y", "node5_y"}
+    for ch in ind.values():
+        assert ch["rms"] == pytest.approx(sigma, rel=0.02)
+        assert ch["kurtosis"] == pytest.approx(3.0, abs=0.15)  # 4th moment of a Gaussian
+
+
+def test_lazy_access_reads_the_same_arrays(tmp_path, no_mill):
+    out = tmp_path / "ds"
+    assert _gen(no_mill(), out) == 0
+    ds = gds.open(out)
+    cid = ds.complete()["case_id"].iloc[0]
+    g = ds.lazy(cid)
+    np.testing.assert_array_equal(g["signal"][1, :100], ds.components(cid)["signal"][1, :100])
+    assert ds.row(cid)["case_id"] == cid
