@@ -15,7 +15,9 @@ bounded influence — no single sample can move them much:
   bulk of the distribution, not a few isolated impacts.
 
 Apply them to :func:`gearvib.signals.tsa.nonsynchronous` to keep only what
-is not cyclic with the gear.
+is not cyclic with the gear. Each takes an N-D array with the samples
+along ``axis`` (default -1): a float per 1-D signal, an ndarray of the
+leading shape for N-D input.
 """
 
 from __future__ import annotations
@@ -25,7 +27,10 @@ from typing import Any
 import numpy as np
 from scipy.special import ndtr, ndtri
 
+from gearvib.signals._batch import batched
 from gearvib.signals._validate import check_positive, check_signal
+
+__all__ = ["MOORS_GAUSSIAN", "impulse_ratio", "moors_kurtosis", "robust_scale"]
 
 #: Moors' octile kurtosis of the normal distribution.
 MOORS_GAUSSIAN: float = float(
@@ -35,14 +40,76 @@ MOORS_GAUSSIAN: float = float(
 _MAD_TO_SIGMA = float(1.0 / ndtri(0.75))  # 1.4826
 
 
+@batched(min_length=2)
 def robust_scale(x: Any) -> float:
-    """Robust standard deviation [m/s²]: ``1.4826 · median|x − median x|``."""
+    """Robust standard deviation [m/s²]: ``1.4826 · median|x − median x|``.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    float or ndarray
+        ``σ̂`` [m/s²]: a float for 1-D input, an array of the leading shape for N-D.
+
+    References
+    ----------
+    Hampel (1974), J. Am. Stat. Assoc. 69, 383–393, doi:10.1080/01621459.1974.10482962;
+    Rousseeuw & Croux (1993), J. Am. Stat. Assoc. 88, 1273–1283,
+    doi:10.1080/01621459.1993.10476408.
+
+    Examples
+    --------
+    One huge outlier does not move it: MAD of [1, 2, 3, 4, 1000] is 1:
+
+    >>> print(f"{robust_scale([1.0, 2.0, 3.0, 4.0, 1000.0]):.4f}")
+    1.4826
+    """
     x = check_signal(x)
     return float(_MAD_TO_SIGMA * np.median(np.abs(x - np.median(x))))
 
 
+@batched(min_length=2)
 def impulse_ratio(x: Any, k: float = 4.0) -> float:
-    """Exceedance ratio [-]: ``P(|x − med| > k σ̂) / (2 Φ(−k))`` (1 for Gaussian noise)."""
+    """Exceedance ratio [-]: ``P(|x − med| > k σ̂) / (2 Φ(−k))`` (1 for Gaussian noise).
+
+    Parameters
+    ----------
+    x : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    k : float
+        Threshold in robust standard deviations [-], > 0.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    float or ndarray
+        The ratio [-] (NaN when ``σ̂ = 0``): a float for 1-D input, an array
+        of the leading shape for N-D.
+
+    References
+    ----------
+    Hampel (1974), doi:10.1080/01621459.1974.10482962.
+
+    Examples
+    --------
+    The 10⁵ quantiles of the standard normal give ≈ 1 (6 samples beyond 4σ
+    where 6.3 are expected); ten impacts of 20 σ add ``10⁻⁴ / 6.3·10⁻⁵ ≈ 1.6``:
+
+    >>> import numpy as np
+    >>> from scipy.special import ndtri
+    >>> x = ndtri((np.arange(100_000) + 0.5) / 100_000)
+    >>> print(f"{impulse_ratio(x):.2f}")
+    0.95
+    >>> x[::10_000] = 20.0
+    >>> print(f"{impulse_ratio(x):.2f}")
+    2.37
+    """
     x = check_signal(x)
     k = check_positive("k", k)
     s = robust_scale(x)
@@ -52,8 +119,37 @@ def impulse_ratio(x: Any, k: float = 4.0) -> float:
     return frac / float(2.0 * ndtr(-k))
 
 
+@batched(min_length=2)
 def moors_kurtosis(x: Any) -> float:
-    """Moors' octile kurtosis [-] (1.2331 for Gaussian; :data:`MOORS_GAUSSIAN`)."""
+    """Moors' octile kurtosis [-] (1.2331 for Gaussian; :data:`MOORS_GAUSSIAN`).
+
+    Parameters
+    ----------
+    x : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    float or ndarray
+        Octile kurtosis [-] (NaN when ``E6 = E2``): a float for 1-D input, an
+        array of the leading shape for N-D.
+
+    References
+    ----------
+    Moors (1988), J. R. Stat. Soc. D 37, 25–32, doi:10.2307/2348376.
+
+    Examples
+    --------
+    The quantiles of the standard normal:
+
+    >>> import numpy as np
+    >>> from scipy.special import ndtri
+    >>> x = ndtri((np.arange(100_000) + 0.5) / 100_000)
+    >>> print(f"{moors_kurtosis(x):.4f} {MOORS_GAUSSIAN:.4f}")
+    1.2331 1.2331
+    """
     x = check_signal(x)
     e = np.quantile(x, np.arange(1, 8) / 8.0)
     den = e[5] - e[1]

@@ -52,7 +52,8 @@ def test_higher_gaussian_moments():
     assert st.standardized_moment(x, 8) == pytest.approx(105.0, rel=0.12)
 
 
-@pytest.mark.parametrize("bad", [[], [1.0, np.nan, 2.0], [np.inf, 1.0], np.ones((3, 3))])
+@pytest.mark.parametrize("bad", [[], [1.0, np.nan, 2.0], [np.inf, 1.0], 1.0,
+                                 np.ones((3, 0)), [[1.0, np.nan]]])
 def test_bad_signal_names_the_parameter(bad):
     with pytest.raises(ParameterError) as e:
         st.kurtosis(bad)
