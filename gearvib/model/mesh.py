@@ -43,8 +43,32 @@ def contact_ratio(
     return float(path / (np.pi * module * np.cos(pressure_angle)))
 
 
-def mesh_frequency(teeth: int, rotation_frequency: float) -> float:
-    """Gear mesh frequency Gmf = Z f_rot [Hz] (rotation frequency in Hz)."""
+def mesh_frequency(*, teeth: int, rotation_frequency: float) -> float:
+    """Gear mesh frequency Gmf = Z f_rot [Hz] of ``teeth`` teeth turning at ``rotation_frequency``.
+
+    The one mesh frequency of the package (``gearvib.signals`` imports it).
+    Keyword-only, so that no positional call of an older argument order
+    (``(rpm, teeth)``) can be read silently in this one.
+
+    Parameters
+    ----------
+    teeth : int
+        Number of teeth Z [-].
+    rotation_frequency : float
+        Rotation frequency of the gear's shaft [Hz] (rpm / 60).
+
+    Returns
+    -------
+    float
+        Mesh frequency [Hz].
+
+    Examples
+    --------
+    66 teeth at 500 rpm (paper §4.2):
+
+    >>> print(f"{mesh_frequency(teeth=66, rotation_frequency=500 / 60):.6f}")
+    550.000000
+    """
     return teeth * rotation_frequency
 
 

@@ -96,7 +96,7 @@ def mesh_stiffness_series(
 
     p = model.params
     f_in, f_out = rotation_frequencies(model, rpm)
-    fm = mesh_frequency(p.input_gear.teeth, f_in)
+    fm = mesh_frequency(teeth=p.input_gear.teeth, rotation_frequency=f_in)
     d = p.defects
     f_c, z_c = (f_in, p.input_gear.teeth) if d.cracked_gear == "input" else (
         f_out, p.output_gear.teeth)
@@ -242,7 +242,7 @@ def prepare(
     sp = p.solver
     model = assemble(p, mesh_stiffness, mesh_load)
     f_in, f_out = rotation_frequencies(model, rpm)
-    fm = mesh_frequency(p.input_gear.teeth, f_in)
+    fm = mesh_frequency(teeth=p.input_gear.teeth, rotation_frequency=f_in)
 
     sub = max(1, int(math.ceil(1.0 / (fs * sp.max_step) - 1e-9)))
     dt = 1.0 / (fs * sub)

@@ -1,11 +1,18 @@
-"""All condition indicators of one signal in one call: ``indicators(signal, fs, rpm, teeth)``.
+"""All condition indicators of a signal in one call: ``indicators(x, fs, rotation_frequency=, teeth=)``.
 
 The gear analysed is the *cracked* one: by default the gear of ``teeth``
-teeth on the shaft whose speed is ``rpm`` [rpm]; with ``cracked="mate"``
-the mating gear (``teeth_mate`` teeth, speed ``rpm · teeth / teeth_mate``).
-Its shaft gives the TSA, the regular/residual/difference signals and the
-rotation frequency of the envelope-spectrum SNR. The mesh frequency is
-``f_m = teeth · rpm / 60`` [Hz] (550 Hz for 66 teeth at 500 rpm).
+teeth on the shaft whose rotation frequency is ``rotation_frequency`` [Hz]
+(500 rpm = 8.33 Hz); with ``cracked="mate"`` the mating gear (``teeth_mate``
+teeth, rotation frequency ``f · teeth / teeth_mate``). Its shaft gives the
+TSA, the regular/residual/difference signals and the rotation frequency of
+the envelope-spectrum SNR. The mesh frequency is ``f_m = teeth · f`` [Hz]
+(:func:`gearvib.model.mesh.mesh_frequency`: 550 Hz for 66 teeth at 500 rpm).
+
+``names=`` picks the indicators to compute; the expensive stages (TSA,
+STFT spectral kurtosis, kurtogram, envelope SNR, non-synchronous part) run
+only when a requested name needs them (:data:`INDICATOR_STAGE`). An N-D
+signal array (samples along ``axis``) gives a dict of arrays of its
+leading shape, equal to the loop of 1-D calls exactly.
 
 Keys of the returned dict (:data:`INDICATOR_NAMES`, snake_case; [-] unless
 stated) and where each is computed:
@@ -40,22 +47,27 @@ from typing import Any
 import numpy as np
 
 from gearvib.errors import ParameterError, check_choice
+from gearvib.model.mesh import mesh_frequency
 from gearvib.signals import gear_indicators as gi
 from gearvib.signals import statistics as st
+from gearvib.signals._batch import batched
 from gearvib.signals._validate import check_fs, check_signal, check_teeth
 from gearvib.signals.envelope import resolve_band
 from gearvib.signals.impulsiveness import impulse_ratio, moors_kurtosis
 from gearvib.signals.kurtogram import fast_kurtogram, spectral_kurtosis
 from gearvib.signals.snr import envelope_snr
 from gearvib.signals.tsa import (
+    _check_rotation_frequency,
     angle_resample,
     band_envelope,
-    check_rpm,
     difference_signal,
     nonsynchronous,
     regular_signal,
     residual_signal,
 )
+
+__all__ = ["INDICATOR_NAMES", "INDICATOR_STAGE", "cracked_gear", "difference_and_residual",
+           "indicators", "mesh_frequency", "minimum_record_length"]
 
 INDICATOR_NAMES: tuple[str, ...] = (
     "rms", "peak", "peak_to_peak", "crest_factor", "skewness", "kurtosis",
@@ -65,26 +77,62 @@ INDICATOR_NAMES: tuple[str, ...] = (
     "kurtogram_bandwidth", "envelope_snr", "impulse_ratio", "moors_kurtosis",
 )
 
+#: the computation stage each indicator needs ("raw" is cheap; the others run only if asked)
+INDICATOR_STAGE: dict[str, str] = {
+    **dict.fromkeys(("rms", "peak", "peak_to_peak", "crest_factor", "skewness", "kurtosis"),
+                    "raw"),
+    **dict.fromkeys(("fm0", "fm0_matlab", "fm4", "m6a", "m8a", "na4", "na4_star", "nb4",
+                     "energy_ratio", "sideband_index", "sideband_level_factor",
+                     "energy_operator"), "tsa"),
+    "sk_max": "spectral_kurtosis", "sk_max_frequency": "spectral_kurtosis",
+    **dict.fromkeys(("kurtogram_kurtosis", "kurtogram_center", "kurtogram_bandwidth"),
+                    "kurtogram"),
+    "envelope_snr": "envelope_snr",
+    "impulse_ratio": "nonsynchronous", "moors_kurtosis": "nonsynchronous",
+}
 
-def mesh_frequency(rpm: float, teeth: int) -> float:
-    """Mesh frequency [Hz] of a gear of ``teeth`` teeth turning at ``rpm`` [rpm]."""
-    return float(rpm) / 60.0 * int(teeth)
 
-
-def cracked_gear(rpm: float, teeth: int, teeth_mate: int | None = None,
+def cracked_gear(*, rotation_frequency: float, teeth: int, teeth_mate: int | None = None,
                  cracked: str = "gear") -> tuple[float, int]:
-    """Speed [rpm] and teeth of the cracked gear (``"gear"`` or its ``"mate"``)."""
+    """Rotation frequency [Hz] and teeth of the cracked gear (``"gear"`` or its ``"mate"``).
+
+    Parameters
+    ----------
+    rotation_frequency : float
+        Rotation frequency [Hz] of the shaft of the gear of ``teeth`` teeth.
+    teeth : int
+        Its teeth.
+    teeth_mate : int, optional
+        Teeth of the mating gear (needed for ``cracked="mate"``).
+    cracked : {"gear", "mate"}
+        Which gear carries the crack.
+
+    Returns
+    -------
+    (float, int)
+        The cracked gear's rotation frequency [Hz] and teeth.
+
+    Examples
+    --------
+    The 59-tooth mate of a 66-tooth gear at 500 rpm turns at 9.32 Hz:
+
+    >>> f, z = cracked_gear(rotation_frequency=500 / 60, teeth=66, teeth_mate=59,
+    ...                     cracked="mate")
+    >>> print(f"{f:.4f} {z}")
+    9.3220 59
+    """
     check_choice("cracked", cracked, ("gear", "mate"))
     if cracked == "gear":
-        return float(rpm), int(teeth)
+        return float(rotation_frequency), int(teeth)
     if teeth_mate is None:
         raise ParameterError("teeth_mate", None, "is needed when cracked='mate'")
     tm = check_teeth("teeth_mate", teeth_mate)
-    return float(rpm) * int(teeth) / tm, tm
+    return float(rotation_frequency) * int(teeth) / tm, tm
 
 
-def minimum_record_length(rpm: float, teeth: int, teeth_mate: int | None = None,
-                          cracked: str = "gear", min_revolutions: int = 2) -> float:
+def minimum_record_length(*, rotation_frequency: float, teeth: int,
+                          teeth_mate: int | None = None, cracked: str = "gear",
+                          min_revolutions: int = 2) -> float:
     """Shortest record [s] :func:`indicators` accepts (a strict lower bound).
 
     Three needs, the largest wins (f_c: rotation frequency [Hz] of the cracked
@@ -96,33 +144,79 @@ def minimum_record_length(rpm: float, teeth: int, teeth_mate: int | None = None,
       ``T > 4 / f_c`` (0.48 s at 500 rpm on 66 teeth; :func:`envelope_snr`);
     * the non-synchronous part removes one revolution of the other shaft:
       ``T >= 1 / f_o`` (only with ``teeth_mate``).
+
+    Parameters
+    ----------
+    rotation_frequency : float
+        Rotation frequency [Hz] of the shaft of the ``teeth`` gear.
+    teeth, teeth_mate, cracked
+        As :func:`indicators`.
+    min_revolutions : int
+        Whole revolutions the TSA needs.
+
+    Returns
+    -------
+    float
+        The bound [s].
+
+    Examples
+    --------
+    >>> print(f"{minimum_record_length(rotation_frequency=500 / 60, teeth=66):.2f}")
+    0.48
     """
-    rpm_c, _ = cracked_gear(rpm, teeth, teeth_mate, cracked)
-    f_c = rpm_c / 60.0
+    f_c, _ = cracked_gear(rotation_frequency=rotation_frequency, teeth=teeth,
+                          teeth_mate=teeth_mate, cracked=cracked)
     need = max(min_revolutions / f_c, 4.0 / f_c)
     if teeth_mate is not None:
-        f_o = (rpm * teeth / teeth_mate if cracked == "gear" else rpm) / 60.0
+        f_o = (rotation_frequency * teeth / teeth_mate if cracked == "gear"
+               else rotation_frequency)
         need = max(need, 1.0 / f_o)
     return float(need)
 
 
-def indicators(signal: Any, fs: float, rpm: float, teeth: int, *,
+def _check_names(names: Any) -> tuple[str, ...]:
+    """``names`` as a tuple of known indicator names (a bare string is one name)."""
+    if names is None:
+        return INDICATOR_NAMES
+    seq = (names,) if isinstance(names, str) else names
+    try:
+        out = tuple(seq)
+    except TypeError:
+        out = ()
+    bad = [n for n in out if not isinstance(n, str) or n not in INDICATOR_STAGE]
+    if bad or not out:
+        raise ParameterError("names", bad or names,
+                             "must be a non-empty sequence of: " + ", ".join(INDICATOR_NAMES))
+    return tuple(dict.fromkeys(out))
+
+
+@batched(per_row_seq=("na4_previous", "nb4_previous"))
+def indicators(signal: Any, fs: float, *, rotation_frequency: float, teeth: int,
+               names: Sequence[str] | str | None = None,
                teeth_mate: int | None = None, cracked: str = "gear",
                band: Any = None, harmonics: int | None = None, sidebands: int = 1,
                shaft_orders: int = 1, baseline_variance: float | None = None,
                na4_previous: Sequence[Any] = (), nb4_previous: Sequence[Any] = (),
                sk_nperseg: int = 256, kurtogram_nlevel: int | None = None,
                snr_harmonics: int = 5, min_revolutions: int = 2) -> dict[str, float]:
-    """Every indicator of :data:`INDICATOR_NAMES` for one signal; see the module docstring.
+    """The indicators ``names`` (default all of :data:`INDICATOR_NAMES`) of a signal.
+
+    See the module docstring for what each key is and where it is computed.
+    The input checks are the same whatever ``names``.
 
     Parameters
     ----------
-    signal : array
-        Acceleration [m/s²] sampled at ``fs`` [Hz].
-    rpm : float
-        Speed [rpm] of the shaft carrying the gear of ``teeth`` teeth.
+    signal : array_like
+        Acceleration [m/s²] sampled at ``fs``; N-D with the samples along ``axis``.
+    fs : float
+        Sampling frequency [Hz].
+    rotation_frequency : float
+        Rotation frequency [Hz] of the shaft carrying the gear of ``teeth``
+        teeth (rpm / 60); one number for all signals.
     teeth : int
         Teeth of that gear; ``teeth_mate`` those of the mating gear.
+    names : sequence of str, optional
+        Indicators to compute, in the order of the returned dict.
     cracked : {"gear", "mate"}
         Which of the two gears carries the crack (is analysed).
     band : (low, high), optional
@@ -132,82 +226,154 @@ def indicators(signal: Any, fs: float, rpm: float, teeth: int, *,
     sidebands, shaft_orders : int
         What the regular signal keeps (see :mod:`gearvib.signals.tsa`).
     baseline_variance : float, optional
-        Healthy residual variance [(m/s²)²] for NA4*.
+        Healthy residual variance [(m/s²)²] for NA4* (one value for all signals).
     na4_previous, nb4_previous : sequences of arrays
-        Residual signals / band envelopes of the earlier records (NA4, NB4).
+        Residual signals / band envelopes [m/s²] of the earlier records
+        (NA4, NB4); for N-D input each has the signal's leading shape.
+    sk_nperseg : int
+        Frame length of the spectral kurtosis [samples].
+    kurtogram_nlevel : int, optional
+        Depth of the fast kurtogram.
+    snr_harmonics : int
+        Harmonics of the cracked gear's rotation frequency in the SNR.
+    min_revolutions : int
+        Whole revolutions the TSA needs.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    dict
+        Name -> value (units in the module docstring): floats for a 1-D
+        signal, ndarrays of the leading shape for N-D input.
+
+    References
+    ----------
+    See :mod:`gearvib.signals.gear_indicators`, :mod:`gearvib.signals.kurtogram`
+    (Antoni 2006, doi:10.1016/j.ymssp.2004.09.001; Antoni 2007,
+    doi:10.1016/j.ymssp.2005.12.002) and :mod:`gearvib.signals.snr`.
+
+    Examples
+    --------
+    Gaussian noise: kurtosis ≈ 3; two channels in one call.
+
+    >>> import numpy as np
+    >>> x = np.random.default_rng(0).standard_normal((2, 20000))
+    >>> d = indicators(x, 20000.0, rotation_frequency=500 / 60, teeth=66,
+    ...                names=("rms", "kurtosis"))
+    >>> d["kurtosis"].shape, bool(np.all(np.abs(d["kurtosis"] - 3) < 0.1))
+    ((2,), True)
     """
+    want = _check_names(names)
     x = check_signal(signal)
     fs = check_fs(fs)
-    if np.ndim(rpm) != 0:
-        raise ParameterError("rpm", f"array of shape {np.shape(rpm)}",
-                             "must be one number [rpm] here (tsa() takes a per-sample speed)")
-    check_rpm(rpm, x)
+    if np.ndim(rotation_frequency) != 0:
+        raise ParameterError("rotation_frequency", f"array of shape {np.shape(rotation_frequency)}",
+                             "must be one number [Hz] here (tsa() takes a per-sample speed)")
+    _check_rotation_frequency(rotation_frequency, x)
+    f_in = float(rotation_frequency)
     teeth = check_teeth("teeth", teeth)
     if teeth_mate is not None:
         check_teeth("teeth_mate", teeth_mate)
     if float(np.ptp(x)) == 0.0:
         raise ParameterError("signal", f"constant ({x[0]:g} in every sample)",
                              "must vary: a constant record has no vibration to analyse")
-    t_min = minimum_record_length(float(rpm), teeth, teeth_mate, cracked, min_revolutions)
+    t_min = minimum_record_length(rotation_frequency=f_in, teeth=teeth, teeth_mate=teeth_mate,
+                                  cracked=cracked, min_revolutions=min_revolutions)
     if not x.size / fs > t_min:
         raise ParameterError(
             "signal", f"{x.size / fs:.4g} s ({x.size} samples at {fs:g} Hz)",
-            f"must be longer than {t_min:.4g} s at {float(rpm):g} rpm (4 revolutions of the "
+            f"must be longer than {t_min:.4g} s at {f_in:g} Hz (4 revolutions of the "
             "cracked gear's shaft for the envelope-spectrum SNR, 2 for the TSA)")
-    fm = mesh_frequency(float(rpm), teeth)
+    fm = mesh_frequency(teeth=teeth, rotation_frequency=f_in)
     b = resolve_band(fs, band, fm)
-    rpm_c, z = cracked_gear(float(rpm), teeth, teeth_mate, cracked)
-    y, f_c = angle_resample(x, fs, np.asarray(rpm_c, dtype=float),
-                            min_revolutions=min_revolutions)
-    rev = y.mean(axis=0)
-    reg = regular_signal(rev, z, sidebands=sidebands, shaft_orders=shaft_orders)
-    d = rev - rev.mean() - reg
-    r = residual_signal(rev, z, shaft_orders=shaft_orders)
-    s = band_envelope(rev, z)
-    rpm_other = None
-    if teeth_mate is not None:
-        rpm_other = float(rpm) * teeth / int(teeth_mate) if cracked == "gear" else float(rpm)
-    nonsync = nonsynchronous(x, fs, rpm_c, other_rpm=rpm_other, min_revolutions=1)
-    sk = spectral_kurtosis(x, fs, nperseg=min(sk_nperseg, x.size // 2))
-    kg = fast_kurtogram(x, fs, kurtogram_nlevel)
-    out = {
-        "rms": st.rms(x),
-        "peak": st.peak(x),
-        "peak_to_peak": st.peak_to_peak(x),
-        "crest_factor": st.crest_factor(x),
-        "skewness": st.skewness(x),
-        "kurtosis": st.kurtosis(x),
-        "fm0": gi.fm0(rev, z, harmonics),
-        "fm0_matlab": gi.fm0_matlab(rev, z, harmonics),
-        "fm4": gi.fm4(d),
-        "m6a": gi.m6a(d),
-        "m8a": gi.m8a(d),
-        "na4": gi.na4(r, na4_previous),
-        "na4_star": (gi.na4_star(r, baseline_variance) if baseline_variance is not None
-                     else float("nan")),
-        "nb4": gi.nb4(s, nb4_previous),
-        "energy_ratio": gi.energy_ratio(d, reg),
-        "sideband_index": gi.sideband_index(rev, z),
-        "sideband_level_factor": gi.sideband_level_factor(rev, z),
-        "energy_operator": gi.energy_operator(rev),
-        "sk_max": sk.max,
-        "sk_max_frequency": sk.best_frequency,
-        "kurtogram_kurtosis": kg.best_kurtosis,
-        "kurtogram_center": kg.best_center,
-        "kurtogram_bandwidth": kg.best_bandwidth,
-        "envelope_snr": envelope_snr(x, fs, f_c, band=b, harmonics=snr_harmonics),
-        "impulse_ratio": impulse_ratio(nonsync),
-        "moors_kurtosis": moors_kurtosis(nonsync),
-    }
-    return {k: float(out[k]) for k in INDICATOR_NAMES}
+    f_c, z = cracked_gear(rotation_frequency=f_in, teeth=teeth, teeth_mate=teeth_mate,
+                          cracked=cracked)
+    stages = {INDICATOR_STAGE[n] for n in want}
+    out: dict[str, Any] = {}
+    if "raw" in stages:
+        out.update(rms=st.rms(x), peak=st.peak(x), peak_to_peak=st.peak_to_peak(x),
+                   crest_factor=st.crest_factor(x), skewness=st.skewness(x),
+                   kurtosis=st.kurtosis(x))
+    if "tsa" in stages:
+        y, _ = angle_resample(x, fs, rotation_frequency=np.asarray(f_c, dtype=float),
+                              min_revolutions=min_revolutions)
+        rev = y.mean(axis=0)
+        reg = regular_signal(rev, z, sidebands=sidebands, shaft_orders=shaft_orders)
+        d = rev - rev.mean() - reg
+        r = residual_signal(rev, z, shaft_orders=shaft_orders)
+        s = band_envelope(rev, z)
+        out.update(
+            fm0=gi.fm0(rev, z, harmonics), fm0_matlab=gi.fm0_matlab(rev, z, harmonics),
+            fm4=gi.fm4(d), m6a=gi.m6a(d), m8a=gi.m8a(d), na4=gi.na4(r, na4_previous),
+            na4_star=(gi.na4_star(r, baseline_variance) if baseline_variance is not None
+                      else float("nan")),
+            nb4=gi.nb4(s, nb4_previous), energy_ratio=gi.energy_ratio(d, reg),
+            sideband_index=gi.sideband_index(rev, z),
+            sideband_level_factor=gi.sideband_level_factor(rev, z),
+            energy_operator=gi.energy_operator(rev))
+    if "spectral_kurtosis" in stages:
+        sk = spectral_kurtosis(x, fs, nperseg=min(sk_nperseg, x.size // 2))
+        out.update(sk_max=sk.max, sk_max_frequency=sk.best_frequency)
+    if "kurtogram" in stages:
+        kg = fast_kurtogram(x, fs, kurtogram_nlevel)
+        out.update(kurtogram_kurtosis=kg.best_kurtosis, kurtogram_center=kg.best_center,
+                   kurtogram_bandwidth=kg.best_bandwidth)
+    if "envelope_snr" in stages:
+        out["envelope_snr"] = envelope_snr(x, fs, f_c, band=b, harmonics=snr_harmonics)
+    if "nonsynchronous" in stages:
+        f_other = None
+        if teeth_mate is not None:
+            f_other = f_in * teeth / int(teeth_mate) if cracked == "gear" else f_in
+        nonsync = nonsynchronous(x, fs, rotation_frequency=f_c,
+                                 other_rotation_frequency=f_other, min_revolutions=1)
+        out.update(impulse_ratio=impulse_ratio(nonsync), moors_kurtosis=moors_kurtosis(nonsync))
+    return {k: float(out[k]) for k in want}
 
 
-def difference_and_residual(signal: Any, fs: float, rpm: float, teeth: int, **kw: Any
-                            ) -> dict[str, np.ndarray]:
-    """The TSA revolution and its regular, difference and residual signals [m/s²]."""
+@batched()
+def difference_and_residual(signal: Any, fs: float, *, rotation_frequency: Any, teeth: int,
+                            **kw: Any) -> dict[str, np.ndarray]:
+    """The TSA revolution and its regular, difference and residual signals [m/s²].
+
+    Parameters
+    ----------
+    signal : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    fs : float
+        Sampling frequency [Hz].
+    rotation_frequency : float or array_like
+        Rotation frequency [Hz] of the gear's shaft.
+    teeth : int
+        Teeth of the gear.
+    **kw
+        Passed to :func:`gearvib.signals.tsa.tsa`.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    dict
+        ``tsa``, ``regular``, ``difference``, ``residual`` [m/s²], each of
+        shape ``(..., samples_per_rev)``.
+
+    References
+    ----------
+    Lebold et al. (2000), Proc. 54th MFPT (no DOI).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> fs, fr = 20000.0, 500 / 60
+    >>> t = np.arange(12000) / fs
+    >>> parts = difference_and_residual(np.sin(2 * np.pi * 66 * fr * t), fs,
+    ...                                 rotation_frequency=fr, teeth=66)
+    >>> parts["tsa"].shape, bool(np.allclose(parts["difference"], 0))
+    ((2400,), True)
+    """
     from gearvib.signals.tsa import tsa
 
-    res = tsa(signal, fs, rpm, **kw)
+    res = tsa(signal, fs, rotation_frequency=rotation_frequency, **kw)
     rev = res.signal
     return {
         "tsa": rev,

@@ -15,6 +15,9 @@ spectrum (Hann window) and, for ``h = 1 … H``,
 The median makes the floor robust to other lines and to the broadband
 lift of impulsive noise. For Gaussian noise alone it is ≈ 3 dB (the
 largest of three Rayleigh bins over their median), not 0 dB.
+
+Reference for the squared-envelope spectrum: Randall & Antoni (2011),
+Mech. Syst. Signal Process. 25, 485–520, doi:10.1016/j.ymssp.2010.07.017.
 """
 
 from __future__ import annotations
@@ -24,10 +27,14 @@ from typing import Any
 import numpy as np
 
 from gearvib.errors import ParameterError, check_int
+from gearvib.signals._batch import batched
 from gearvib.signals._validate import check_fs, check_positive
 from gearvib.signals.envelope import resolve_band, squared_envelope_spectrum
 
+__all__ = ["envelope_snr"]
 
+
+@batched()
 def envelope_snr(x: Any, fs: float, rotation_frequency: float, *, band: Any = None,
                  mesh_frequency: float | None = None, harmonics: int = 5,
                  tol: float | None = None) -> float:
@@ -36,6 +43,49 @@ def envelope_snr(x: Any, fs: float, rotation_frequency: float, *, band: Any = No
     ``band`` [Hz] (or the default band around ``mesh_frequency`` [Hz]) is the
     demodulation band; harmonics beyond the envelope's bandwidth or Nyquist
     are dropped. See the module docstring for the definition.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    fs : float
+        Sampling frequency [Hz].
+    rotation_frequency : float
+        Rotation frequency ``f_c`` [Hz] of the cracked gear's shaft.
+    band : (low, high), optional
+        Demodulation band [Hz].
+    mesh_frequency : float, optional
+        Mesh frequency [Hz] for the default band.
+    harmonics : int
+        Harmonics ``H`` of ``f_c`` (>= 1).
+    tol : float, optional
+        Search half-width [Hz] about each harmonic; default one bin.
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    float or ndarray
+        SNR [dB]: a float for 1-D input, an array of the leading shape for N-D.
+
+    References
+    ----------
+    Randall & Antoni (2011), doi:10.1016/j.ymssp.2010.07.017.
+
+    Examples
+    --------
+    A mesh tone at 550 Hz hit once per revolution (8.33 Hz) stands far
+    above the Gaussian-noise null of ≈ 3 dB:
+
+    >>> import numpy as np
+    >>> fs, fr = 20000.0, 500 / 60
+    >>> t = np.arange(20000) / fs
+    >>> hits = 1 + 2 * (np.mod(t * fr, 1.0) < 0.02)
+    >>> noise = 0.1 * np.random.default_rng(0).standard_normal(t.size)
+    >>> snr = envelope_snr(hits * np.sin(2 * np.pi * 550 * t) + noise, fs, fr,
+    ...                    mesh_frequency=550.0)
+    >>> bool(snr > 20)
+    True
     """
     fs = check_fs(fs)
     fc = check_positive("rotation_frequency", rotation_frequency, "Hz")

@@ -13,6 +13,9 @@ gain ``sum(w)`` and the positive-frequency bins are doubled,
 With the rectangular window Parseval reads
 ``mean(x**2) = A_0**2 + sum_k A_k**2 / 2 (+ A_Nyq**2)`` — see
 :meth:`Spectrum.power`.
+
+:func:`amplitude_spectrum` takes an N-D array with the samples along
+``axis`` (default -1); the amplitudes then have shape ``(..., n // 2 + 1)``.
 """
 
 from __future__ import annotations
@@ -27,12 +30,37 @@ import scipy.signal
 
 from gearvib.errors import ParameterError
 from gearvib.signals import fft_backend
+from gearvib.signals._batch import batched
 from gearvib.signals._plotting import get_ax, save_figure
 from gearvib.signals._validate import check_fs, check_signal
 
+__all__ = ["Spectrum", "amplitude_spectrum", "get_window"]
+
 
 def get_window(window: str | tuple | np.ndarray, n: int) -> np.ndarray:
-    """A periodic (DFT-even) window of length ``n`` by scipy name, or the array given."""
+    """A periodic (DFT-even) window of length ``n`` by scipy name, or the array given.
+
+    Parameters
+    ----------
+    window : str, tuple or ndarray
+        A :func:`scipy.signal.get_window` name (or tuple), or the window itself.
+    n : int
+        Length [samples].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The window [-].
+
+    References
+    ----------
+    Harris (1978), Proc. IEEE 66, 51–83, doi:10.1109/PROC.1978.10837.
+
+    Examples
+    --------
+    >>> get_window("hann", 4)
+    array([0. , 0.5, 1. , 0.5])
+    """
     if isinstance(window, np.ndarray):
         w = np.asarray(window, dtype=float)
         if w.shape != (n,):
@@ -46,14 +74,22 @@ def get_window(window: str | tuple | np.ndarray, n: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Spectrum:
-    """One-sided amplitude spectrum.
+    """One-sided amplitude spectrum (of each signal of a batch).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> sp = amplitude_spectrum(np.cos(2 * np.pi * np.arange(8) / 8), 8.0, "boxcar")
+    >>> sp.freqs, sp.amplitude.round(12), sp.df
+    (array([0., 1., 2., 3., 4.]), array([0., 1., 0., 0., 0.]), 1.0)
 
     Attributes
     ----------
     freqs : ndarray
         Bin frequencies [Hz] (or orders [1/rev] when ``unit_x == "order"``).
-    amplitude : ndarray
-        Amplitude of the sinusoid at each bin [m/s²] (peak, not RMS).
+    amplitude : ndarray, shape (..., n_freqs)
+        Amplitude of the sinusoid at each bin [m/s²] (peak, not RMS); leading
+        batch axes for N-D input.
     fs : float
         Sampling frequency of the input [Hz].
     n : int
@@ -71,6 +107,8 @@ class Spectrum:
     window: str = "hann"
     label: str = "signal"
 
+    _BATCHED = ("amplitude",)
+
     @property
     def df(self) -> float:
         """Bin spacing [Hz]."""
@@ -82,23 +120,31 @@ class Spectrum:
         With the rectangular window ``power().sum() == mean(x**2)`` (Parseval).
         """
         p = self.amplitude**2 / 2.0
-        p[0] *= 2.0
+        p[..., 0] *= 2.0
         if self.n % 2 == 0:
-            p[-1] *= 2.0
+            p[..., -1] *= 2.0
         return p
 
     def amplitude_at(self, f: float, tol: float = 0.0) -> float:
-        """Largest amplitude [m/s²] within ``±tol`` [Hz] of ``f`` (at least the nearest bin)."""
+        """Largest amplitude [m/s²] within ``±tol`` [Hz] of ``f`` (at least the nearest bin).
+
+        A float for one spectrum, an array of the leading shape for a batch.
+        """
         k = int(round(f / self.df))
         w = int(np.floor(tol / self.df + 1e-9))
-        lo, hi = max(k - w, 0), min(k + w + 1, self.amplitude.size)
+        lo, hi = max(k - w, 0), min(k + w + 1, self.amplitude.shape[-1])
         if lo >= hi:
-            return float("nan")
-        return float(self.amplitude[lo:hi].max())
+            return float("nan") if self.amplitude.ndim == 1 else np.full(
+                self.amplitude.shape[:-1], np.nan)
+        a = self.amplitude[..., lo:hi].max(axis=-1)
+        return float(a) if a.ndim == 0 else a
 
     def plot(self, ax: Any = None, *, fmax: float | None = None, db: bool = False,
              marks: dict[str, float] | None = None):
         """Amplitude [m/s²] (or dB re 1 m/s²) against frequency [Hz]; returns the axes."""
+        if self.amplitude.ndim != 1:
+            raise ParameterError("amplitude", f"shape {self.amplitude.shape}",
+                                 "plot() draws one spectrum: index the batch first")
         ax = get_ax(ax)
         y = 20 * np.log10(np.maximum(self.amplitude, 1e-300)) if db else self.amplitude
         ax.plot(self.freqs, y, lw=0.8)
@@ -118,6 +164,7 @@ class Spectrum:
         return save_figure(ax.figure, path)
 
 
+@batched()
 def amplitude_spectrum(x: Any, fs: float, window: str | tuple | np.ndarray = "hann", *,
                        detrend: bool = False, label: str = "signal") -> Spectrum:
     """One-sided amplitude spectrum of ``x`` [m/s²] sampled at ``fs`` [Hz].
@@ -125,7 +172,40 @@ def amplitude_spectrum(x: Any, fs: float, window: str | tuple | np.ndarray = "ha
     ``window``: any :func:`scipy.signal.get_window` name (periodic form) or an
     array; the result is divided by its coherent gain so that a sinusoid of
     amplitude A reads A at its bin. ``detrend`` removes the mean first.
-    Source: Harris (1978), Proc. IEEE 66, 51–83 (coherent gain).
+
+    Parameters
+    ----------
+    x : array_like
+        Signal [m/s²]; N-D with the samples along ``axis``.
+    fs : float
+        Sampling frequency [Hz].
+    window : str, tuple or ndarray
+        Window (see :func:`get_window`).
+    detrend : bool
+        Remove the mean first.
+    label : str
+        What was transformed (for plots).
+    axis : int, keyword-only
+        Signal axis (default -1).
+
+    Returns
+    -------
+    Spectrum
+        ``.freqs`` [Hz], ``.amplitude`` [m/s²] of shape ``(..., n // 2 + 1)``.
+
+    References
+    ----------
+    Harris (1978), Proc. IEEE 66, 51–83, doi:10.1109/PROC.1978.10837 (coherent gain).
+
+    Examples
+    --------
+    A 3 m/s² sine at 550 Hz reads 3 m/s² at its bin with the Hann window:
+
+    >>> import numpy as np
+    >>> t = np.arange(20000) / 20000.0
+    >>> sp = amplitude_spectrum(3 * np.sin(2 * np.pi * 550 * t), 20000.0)
+    >>> print(f"{sp.amplitude_at(550.0):.6f}")
+    3.000000
     """
     x = check_signal(x, "signal")
     fs = check_fs(fs)
