@@ -374,6 +374,7 @@ def indicators_stage(comp: Components, *, rpm: float, teeth: int, teeth_mate: in
     for i, ch in enumerate(comp.channels):
         if channels is not None and ch not in channels:
             continue
-        out[ch] = plain(indicators(comp.signal[i], comp.fs, rpm, teeth, teeth_mate=teeth_mate,
-                                   cracked=cracked), nan_to_none=True)
+        out[ch] = plain(indicators(comp.signal[i], comp.fs, rotation_frequency=rpm / 60.0,
+                                   teeth=teeth, teeth_mate=teeth_mate, cracked=cracked),
+                        nan_to_none=True)
     return out

@@ -339,7 +339,7 @@ def _plot_evaluation(res: ReportResult, paper_ds: Any) -> str:
         for env, x in (("no mill", c["healthy"][ch] + c["crack"][ch] + c["noise"][ch]),
                        ("mill", c["signal"][ch])):
             rows.append({"severity": r["crack"], "environment": env, "seed": r["seed"],
-                         "rpm": float(r["rpm"])})
+                         "rotation_frequency": float(r["rpm"]) / 60.0})
             sigs.append(x)
     first = res.oracle.iloc[0]
     table = indicator_table(pd.DataFrame(rows), sigs, fs=float(first["fs"]),

@@ -46,7 +46,7 @@ def test_acceptance_files_go_through_indicators(capsys, name, channel, reference
     assert rc == 0, err
     x, fs = reference(path)
     assert obj["meta"]["fs"] == pytest.approx(fs, rel=1e-9)
-    ref = indicators(x, fs, 500.0, 66, teeth_mate=59)
+    ref = indicators(x, fs, rotation_frequency=500 / 60, teeth=66, teeth_mate=59)
     for key in ("rms", "kurtosis", "fm4", "crest_factor", "envelope_snr"):
         assert obj[key] == pytest.approx(ref[key], rel=1e-9), key
     # the record has one burst per revolution: clearly impulsive after the TSA

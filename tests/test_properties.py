@@ -178,7 +178,7 @@ def test_mill_flags_refused_or_sized_before_work(folder, fill, speed, d, fs):
        fs=ANY_FLOAT, rpm=ANY_FLOAT, teeth=st.integers(-3, 200))
 def test_indicators_api_random_arrays(x, fs, rpm, teeth):
     try:
-        res = indicators(x, fs, rpm, teeth)
+        res = indicators(x, fs, rotation_frequency=rpm / 60, teeth=teeth)
     except ParameterError:
         return
     assert set(res) and all(isinstance(v, float) for v in res.values())
@@ -190,7 +190,7 @@ def test_indicators_api_random_arrays(x, fs, rpm, teeth):
 def test_indicators_api_valid_random_records(n, fs, rpm, teeth, seed):
     x = np.random.default_rng(seed).standard_normal(n)
     try:
-        res = indicators(x, fs, rpm, teeth, teeth_mate=59)
+        res = indicators(x, fs, rotation_frequency=rpm / 60, teeth=teeth, teeth_mate=59)
     except ParameterError as exc:  # only a record too short / a mesh order too high for fs
         assert exc.name in ("signal", "teeth", "teeth_mate", "band", "mesh_frequency"), exc
         return

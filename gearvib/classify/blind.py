@@ -2,7 +2,7 @@
 
 Two models, both scikit-learn :class:`~sklearn.pipeline.Pipeline` objects on
 signals [m/s²] (a 2-D array, a list of arrays or a DataFrame with ``signal``
-and ``rpm`` columns, as :class:`gearvib.signals.IndicatorTransformer` takes):
+and ``rotation_frequency`` [Hz] columns, as :class:`gearvib.signals.IndicatorTransformer` takes):
 
 * :func:`make_blind_pipeline` — ``IndicatorTransformer`` → non-finite values
   to NaN → median imputation → ``StandardScaler`` → a classifier of
@@ -86,23 +86,31 @@ def _inf_to_nan(X: Any) -> Any:
     return a
 
 
-def indicator_step(fs: float, rpm: float = 500.0, teeth: int = 66, teeth_mate: int | None = 59,
-                   cracked: str = "gear", band: tuple[float, float] | None = None,
+def indicator_step(fs: float, rotation_frequency: float = 500.0 / 60.0, teeth: int = 66,
+                   teeth_mate: int | None = 59, cracked: str = "gear",
+                   band: tuple[float, float] | None = None,
                    indicators: Sequence[str] | None = None) -> Any:
-    """The ``IndicatorTransformer`` both pipelines start with (``fs`` [Hz], ``rpm`` [rpm])."""
+    """The ``IndicatorTransformer`` both pipelines start with, giving DataFrames.
+
+    ``fs`` [Hz], ``rotation_frequency`` [Hz] of the ``teeth`` gear's shaft.
+    Its output is set to pandas (``set_output(transform="pandas")``, kept by
+    ``clone``) because :class:`RuleClassifier` reads the indicator columns
+    by name.
+    """
     from gearvib.signals.transformer import IndicatorTransformer
 
     names = list(DEFAULT_INDICATORS if indicators is None else indicators)
-    return IndicatorTransformer(fs=fs, rpm=rpm, teeth=teeth, teeth_mate=teeth_mate,
-                                cracked=cracked, indicators=names, band=band)
+    return IndicatorTransformer(fs=fs, rotation_frequency=rotation_frequency, teeth=teeth,
+                                teeth_mate=teeth_mate, cracked=cracked, indicators=names,
+                                band=band).set_output(transform="pandas")
 
 
 def make_blind_pipeline(fs: float, *, classifier: str = "logistic", random_state: int = 0,
                         **indicator_kwargs: Any) -> Pipeline:
     """Indicators → finite → impute → scale → classifier (see the module docstring).
 
-    ``fs`` [Hz]; ``indicator_kwargs`` go to :func:`indicator_step` (``rpm``
-    [rpm], ``teeth``, ``teeth_mate``, ``cracked``, ``band`` [Hz], ``indicators``).
+    ``fs`` [Hz]; ``indicator_kwargs`` go to :func:`indicator_step`
+    (``rotation_frequency`` [Hz], ``teeth``, ``teeth_mate``, ``cracked``, ``band`` [Hz], ``indicators``).
     """
     check_choice("classifier", classifier, CLASSIFIERS)
     return Pipeline([

@@ -422,12 +422,12 @@ def robust_synchronous_part(x: Any, fs: float, rotation_frequency: float) -> np.
     x = check_signal(x)
     fs = check_fs(fs)
     f = check_positive("rotation_frequency", rotation_frequency, "Hz")
-    rpm = np.asarray(60.0 * f)
-    y, _ = angle_resample(x, fs, rpm, min_revolutions=3)
+    fr = np.asarray(f, dtype=float)
+    y, _ = angle_resample(x, fs, rotation_frequency=fr, min_revolutions=3)
     rev = np.median(y, axis=0)
     m = rev.size
     spline = CubicSpline(np.arange(m + 1) / m, np.r_[rev, rev[0]], bc_type="periodic")
-    return spline(np.mod(shaft_angle(x.size, fs, rpm), 1.0))
+    return spline(np.mod(shaft_angle(x.size, fs, rotation_frequency=fr), 1.0))
 
 
 def prepare(components: Mapping[str, Any], fs: float, rotation_frequency: float,

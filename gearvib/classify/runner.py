@@ -172,8 +172,8 @@ def gear_setup(complete: pd.DataFrame) -> dict[str, Any]:
     """``fs`` [Hz] and the gear set-up for the indicators, from the manifest.
 
     ``teeth`` of the cracked gear = mesh frequency / cracked rotation
-    frequency; ``rpm`` per case is the cracked gear's speed
-    (60 · ``cracked_rotation_hz``), so ``cracked="gear"``. The mating gear's
+    frequency; ``rotation_frequency`` [Hz] per case is the cracked gear's
+    (``cracked_rotation_hz``), so ``cracked="gear"``. The mating gear's
     teeth come from the model's gearbox (the one whose other gear is not the
     cracked one) for the non-synchronous part.
     """
@@ -191,13 +191,14 @@ def gear_setup(complete: pd.DataFrame) -> dict[str, Any]:
 
 
 def observable(ds: Any, complete: pd.DataFrame, channel: str = DEFAULT_CHANNEL) -> pd.DataFrame:
-    """``signal`` [m/s²] of ``channel`` and the cracked gear's ``rpm`` per complete case."""
+    """``signal`` [m/s²] of ``channel`` and the cracked gear's ``rotation_frequency`` [Hz]."""
     check_channel(ds, channel)
     i = list(ds.channels).index(channel)
     sig = [np.asarray(ds.components(cid)["signal"], dtype=float)[i]
            for cid in complete["case_id"]]
     return pd.DataFrame({"signal": sig,
-                         "rpm": 60.0 * complete["cracked_rotation_hz"].astype(float).to_numpy()},
+                         "rotation_frequency":
+                             complete["cracked_rotation_hz"].astype(float).to_numpy()},
                         index=pd.Index(complete["case_id"], name="case_id"))
 
 

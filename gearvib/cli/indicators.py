@@ -45,7 +45,7 @@ def _get(d: Any, *path: str) -> Any:
 
 
 #: names the layers below give parameters -> the flags of this command
-FLAGS = {"rpm": "--rpm", "teeth": "--teeth", "teeth_mate": "--teeth-mate",
+FLAGS = {"rpm": "--rpm", "rotation_frequency": "--rpm", "teeth": "--teeth", "teeth_mate": "--teeth-mate",
          "cracked": "--cracked", "band": "--band", "fs": "--fs"}
 
 
@@ -150,7 +150,7 @@ def register(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from gearvib.io import atomic_path, channel_unit, check_output_path, load_signals, provenance
     from gearvib.signals import indicators
-    from gearvib.signals.indicators import mesh_frequency
+    from gearvib.model.mesh import mesh_frequency
 
     if args.out:
         out = check_output_path(args.out, flag="--out", suffixes=(".json",),
@@ -162,7 +162,8 @@ def run(args: argparse.Namespace) -> int:
     common.info(f"{args.file}: {name}, {x.size} samples at {sig.fs:g} Hz, "
                 f"{g['rpm']:g} rpm, {g['teeth']} teeth", quiet=args.json)
     try:
-        res = indicators(x, sig.fs, g["rpm"], g["teeth"], teeth_mate=g["teeth_mate"],
+        res = indicators(x, sig.fs, rotation_frequency=g["rpm"] / 60.0, teeth=g["teeth"],
+                         teeth_mate=g["teeth_mate"],
                          cracked=g["cracked"], band=args.band)
     except ParameterError as exc:
         if exc.name != "signal":
@@ -170,7 +171,8 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"channel {name} of {args.file}", exc.value, exc.valid) from None
     unit = channel_unit(name)
     meta = {"file": str(args.file), "channel": name, "channel_unit": unit, "fs": sig.fs, **g,
-            "mesh_frequency": mesh_frequency(g["rpm"], g["teeth"]), "band": args.band,
+            "mesh_frequency": mesh_frequency(teeth=g["teeth"],
+                                              rotation_frequency=g["rpm"] / 60.0), "band": args.band,
             "units": indicator_units(unit)}
     obj = {**res, "meta": meta}
     if args.out:

@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.io import channel_unit, check_output_path, load_signals
     from gearvib.signals import amplitude_spectrum, envelope_stft, spectrogram
     from gearvib.signals._plotting import save_figure
-    from gearvib.signals.indicators import mesh_frequency
+    from gearvib.model.mesh import mesh_frequency
 
     out = Path(args.out) if args.out else Path(args.file).with_name(
         f"{Path(args.file).stem}_{args.kind}.png")
@@ -111,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
     if args.kind in ("spectrum", "envelope-stft"):
         try:
             g = gear_setup(args, sig.meta)
-            fm = mesh_frequency(g["rpm"], g["teeth"])
+            fm = mesh_frequency(teeth=g["teeth"], rotation_frequency=g["rpm"] / 60.0)
         except ParameterError as exc:
             # only a missing speed is tolerated where the picture needs none
             if exc.value is not None or (args.kind == "envelope-stft" and args.band is None):

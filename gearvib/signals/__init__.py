@@ -11,7 +11,10 @@ One module per concept; the names most used are re-exported here:
 * :class:`IndicatorTransformer` (scikit-learn), :func:`evaluate_indicators`,
   :func:`indicator_table`.
 
-Signals are accelerations [m/s²], frequencies [Hz], speeds [rpm].
+Signals are accelerations [m/s²], frequencies [Hz]; shaft speeds are rotation frequencies
+[Hz] (``rotation_frequency``; 500 rpm = 8.33 Hz). Every signal function takes
+N-D arrays with the samples along ``axis`` (default -1), like
+:func:`scipy.signal.welch`.
 """
 
 from gearvib.signals.envelope import envelope, envelope_spectrum, squared_envelope_spectrum

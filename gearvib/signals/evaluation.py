@@ -23,6 +23,11 @@ For each indicator and operating point:
   over the impulsive records' operating points and severities; its
   ``drop`` is the quiet minus impulsive mean. Without it the score is the
   worst operating point's mean ``auc_abs``.
+
+These functions work on tables and samples of indicator values, not on
+signals, so they take no ``axis``. References: Mann & Whitney (1947),
+Ann. Math. Stat. 18, 50–60, doi:10.1214/aoms/1177730491; Fawcett (2006),
+Pattern Recogn. Lett. 27, 861–874, doi:10.1016/j.patrec.2005.10.010.
 """
 
 from __future__ import annotations
@@ -40,9 +45,34 @@ from gearvib.errors import ParameterError, check_range
 from gearvib.signals._plotting import get_ax, save_figure
 from gearvib.signals._validate import check_signal
 
+__all__ = ["EvaluationResult", "evaluate_indicators", "indicator_table", "plot_roc", "roc_auc",
+           "roc_curve"]
+
 
 def roc_auc(healthy: Any, faulty: Any) -> float:
-    """ROC AUC [-] = ``P(faulty > healthy) + ½ P(faulty = healthy)`` (Mann–Whitney U / n₁n₂)."""
+    """ROC AUC [-] = ``P(faulty > healthy) + ½ P(faulty = healthy)`` (Mann–Whitney U / n₁n₂).
+
+    Parameters
+    ----------
+    healthy, faulty : array_like
+        1-D samples of an indicator [its unit] on healthy and faulty records.
+
+    Returns
+    -------
+    float
+        AUC [-] in [0, 1].
+
+    References
+    ----------
+    Mann & Whitney (1947), doi:10.1214/aoms/1177730491.
+
+    Examples
+    --------
+    Of the 4 pairs, 3 have faulty > healthy and one ties:
+
+    >>> roc_auc([1.0, 2.0], [2.0, 3.0])
+    0.875
+    """
     h = check_signal(healthy, "healthy", min_length=1)
     f = check_signal(faulty, "faulty", min_length=1)
     allv = np.concatenate([h, f])
@@ -54,7 +84,30 @@ def roc_auc(healthy: Any, faulty: Any) -> float:
 
 
 def roc_curve(healthy: Any, faulty: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """False-alarm rate, detection rate and thresholds, alarm when ``value >= threshold``."""
+    """False-alarm rate, detection rate and thresholds, alarm when ``value >= threshold``.
+
+    Parameters
+    ----------
+    healthy, faulty : array_like
+        1-D samples of an indicator [its unit].
+
+    Returns
+    -------
+    fpr, tpr : ndarray
+        False-alarm and detection rates [-], from (0, 0).
+    thresholds : ndarray
+        The thresholds [the indicator's unit], ``inf`` first.
+
+    References
+    ----------
+    Fawcett (2006), doi:10.1016/j.patrec.2005.10.010.
+
+    Examples
+    --------
+    >>> fpr, tpr, thr = roc_curve([1.0, 2.0], [3.0, 4.0])
+    >>> fpr, tpr
+    (array([0. , 0. , 0. , 0.5, 1. ]), array([0. , 0.5, 1. , 1. , 1. ]))
+    """
     h = check_signal(healthy, "healthy", min_length=1)
     f = check_signal(faulty, "faulty", min_length=1)
     thr = np.unique(np.concatenate([h, f]))[::-1]
@@ -64,24 +117,56 @@ def roc_curve(healthy: Any, faulty: Any) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def indicator_table(cases: pd.DataFrame, signals: Sequence[Any], *, fs: float,
-                    teeth: int, rpm: float | str = "rpm", **kwargs: Any) -> pd.DataFrame:
+                    teeth: int, rotation_frequency: float | str = "rotation_frequency",
+                    **kwargs: Any) -> pd.DataFrame:
     """``cases`` with one column per indicator of the signal beside each row.
 
-    ``signals[i]`` [m/s²] belongs to ``cases.iloc[i]``; ``rpm`` is a number
-    [rpm] or the name of a column of ``cases``. ``kwargs`` go to
-    :func:`gearvib.signals.indicators.indicators`.
+    Parameters
+    ----------
+    cases : DataFrame
+        One row per record.
+    signals : sequence of array_like
+        ``signals[i]`` [m/s²] belongs to ``cases.iloc[i]``.
+    fs : float
+        Sampling frequency [Hz].
+    teeth : int
+        Teeth of the gear whose shaft turns at ``rotation_frequency``.
+    rotation_frequency : float or str
+        A number [Hz] or the name of a column of ``cases`` holding it [Hz].
+    **kwargs
+        Passed to :func:`gearvib.signals.indicators.indicators` (``names``,
+        ``teeth_mate``, …).
+
+    Returns
+    -------
+    DataFrame
+        ``cases`` (index reset) and the indicator columns.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> x = np.random.default_rng(0).standard_normal((2, 20000))
+    >>> cases = pd.DataFrame({"severity": [0.0, 1.0], "rotation_frequency": [500 / 60] * 2})
+    >>> tab = indicator_table(cases, list(x), fs=20000.0, teeth=66, names=["rms"])
+    >>> list(tab.columns)
+    ['severity', 'rotation_frequency', 'rms']
     """
     from gearvib.signals.indicators import indicators
 
+    if "rpm" in kwargs:
+        raise ParameterError("rpm", kwargs["rpm"], "is not a parameter: give rotation_frequency "
+                             "[Hz] (= rpm / 60), a number or a column of cases")
     if len(signals) != len(cases):
         raise ParameterError("signals", f"{len(signals)} signals",
                              f"must match the {len(cases)} rows of cases")
-    if isinstance(rpm, str) and rpm not in cases.columns:
-        raise ParameterError("rpm", rpm, "must be a number or a column of cases")
+    if isinstance(rotation_frequency, str) and rotation_frequency not in cases.columns:
+        raise ParameterError("rotation_frequency", rotation_frequency,
+                             "must be a number [Hz] or a column of cases")
     rows = []
     for i in range(len(cases)):
-        r = float(cases.iloc[i][rpm]) if isinstance(rpm, str) else float(rpm)
-        rows.append(indicators(signals[i], fs, r, teeth, **kwargs))
+        f = (float(cases.iloc[i][rotation_frequency]) if isinstance(rotation_frequency, str)
+             else float(rotation_frequency))
+        rows.append(indicators(signals[i], fs, rotation_frequency=f, teeth=teeth, **kwargs))
     return pd.concat([cases.reset_index(drop=True), pd.DataFrame(rows)], axis=1)
 
 
@@ -100,6 +185,14 @@ class EvaluationResult:
         indicator, score, and (with an environment) auc_quiet, auc_impulsive, drop; best first.
     operating_point : tuple of str
         The operating-point columns.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"severity": [0, 0, 1, 1], "x": [1.0, 2.0, 3.0, 4.0]})
+    >>> res = evaluate_indicators(t, ["x"])
+    >>> res.auc[["indicator", "severity", "auc"]].to_dict("records")
+    [{'indicator': 'x', 'severity': 1, 'auc': 1.0}]
     """
 
     auc: pd.DataFrame
@@ -130,7 +223,36 @@ class EvaluationResult:
 
 def plot_roc(table: pd.DataFrame, indicator: str, *, severity: str = "severity",
              healthy: float = 0.0, ax: Any = None):
-    """ROC curves of one indicator, healthy against each crack level (all operating points)."""
+    """ROC curves of one indicator, healthy against each crack level (all operating points).
+
+    Parameters
+    ----------
+    table : DataFrame
+        One row per record with ``severity`` and the ``indicator`` column.
+    indicator : str
+        The indicator column.
+    severity : str
+        Crack-severity column; ``healthy`` its healthy value.
+    ax : matplotlib Axes, optional
+        Where to draw.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    References
+    ----------
+    Fawcett (2006), doi:10.1016/j.patrec.2005.10.010.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"severity": [0, 0, 1, 1], "x": [1.0, 2.0, 3.0, 4.0]})
+    >>> plot_roc(t, "x").get_legend_handles_labels()[1]
+    ['severity 1: AUC 1.00']
+    """
     ax = get_ax(ax, figsize=(5.0, 5.0))
     h = table.loc[table[severity] == healthy, indicator].to_numpy(float)
     for sev in sorted(v for v in table[severity].unique() if v != healthy):
@@ -180,6 +302,26 @@ def evaluate_indicators(table: pd.DataFrame, indicators: Sequence[str] | None = 
     environment : str, optional
         Column marking the records with impulsive mill forces (added to the
         operating-point columns if missing).
+
+    Returns
+    -------
+    EvaluationResult
+        ``.auc``, ``.detection``, ``.ranking`` tables.
+
+    References
+    ----------
+    Mann & Whitney (1947), doi:10.1214/aoms/1177730491; Fawcett (2006),
+    doi:10.1016/j.patrec.2005.10.010.
+
+    Examples
+    --------
+    An indicator that falls with the crack has direction −1:
+
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"severity": [0, 0, 0, 1, 1, 1], "x": [6.0, 5, 4, 3, 2, 1]})
+    >>> res = evaluate_indicators(t, ["x"], false_alarm=0.4)
+    >>> int(res.detection["direction"][0]), float(res.detection["smallest_severity"][0])
+    (-1, 1.0)
     """
     if not isinstance(table, pd.DataFrame) or table.empty:
         raise ParameterError("table", type(table).__name__, "must be a non-empty DataFrame")

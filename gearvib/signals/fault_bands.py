@@ -14,6 +14,10 @@ multiples of ``F_i`` (4) and of ``F_o`` (5); each band is
 ``centre ± width/2`` with ``width`` = 10 % of ``f_i`` by default. MATLAB's
 documentation example (8 and 42 teeth, 20 Hz) gives centres 20, 3.8095, 80,
 160, 160 and bands 19–21, 2.8095–4.8095, 79–81, 159–161, 159–161.
+
+The input rotation frequency is in Hz, like every shaft speed of
+:mod:`gearvib.signals`. This function takes no signal, so it has no
+``axis``.
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ from gearvib.errors import ParameterError
 from gearvib.signals._plotting import get_ax, save_figure
 from gearvib.signals._validate import check_positive, check_teeth
 
+__all__ = ["FaultBands", "gear_mesh_fault_bands"]
+
 
 @dataclass(frozen=True)
 class FaultBands:
@@ -38,6 +44,11 @@ class FaultBands:
 
     Attributes: ``bands`` (n, 2) [Hz], ``centers`` (n,) [Hz], ``labels``
     (``"1Fi"``, ``"2Fm-1Fo"``, …), ``groups`` (n,) fault group numbers (1–5).
+
+    Examples
+    --------
+    >>> gear_mesh_fault_bands(20.0, 8, 42).labels
+    ('1Fi', '1Fo', '1Fa', '1Fm', '1Fm')
     """
 
     bands: np.ndarray
@@ -90,6 +101,26 @@ def gear_mesh_fault_bands(input_frequency: float, teeth_in: int, teeth_out: int,
         Sideband orders (>= 0) about the mesh harmonics; 0 is the harmonic itself.
     width : float, optional
         Band width [Hz]; default 10 % of ``input_frequency``.
+
+    Returns
+    -------
+    FaultBands
+        ``.bands`` (n, 2) [Hz], ``.centers`` [Hz], ``.labels``, ``.groups``.
+
+    References
+    ----------
+    MathWorks, Predictive Maintenance Toolbox, ``gearMeshFaultBands``
+    documentation (no DOI).
+
+    Examples
+    --------
+    MATLAB's documentation example (8 and 42 teeth, 20 Hz):
+
+    >>> fb = gear_mesh_fault_bands(20.0, 8, 42)
+    >>> fb.centers.round(4)
+    array([ 20.    ,   3.8095,  80.    , 160.    , 160.    ])
+    >>> fb.bands[0]
+    array([19., 21.])
     """
     fi = check_positive("input_frequency", input_frequency, "Hz")
     ni = check_teeth("teeth_in", teeth_in)

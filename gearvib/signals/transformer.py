@@ -1,14 +1,21 @@
 """scikit-learn transformer: a set of signals -> a table of condition indicators.
 
-``IndicatorTransformer(fs, rpm, teeth, ...)`` follows the scikit-learn
-conventions (parameters stored untouched in ``__init__``, learnt state in
-attributes ending with ``_``, ``fit`` returns ``self``), so it clones, and
-it works as the first step of a :class:`sklearn.pipeline.Pipeline`.
+``IndicatorTransformer(fs, rotation_frequency, teeth, ...)`` follows the
+scikit-learn conventions (parameters stored untouched in ``__init__``,
+learnt state in attributes ending with ``_``, ``fit`` returns ``self``), so
+it clones, and it works as the first step of a
+:class:`sklearn.pipeline.Pipeline`.
 
 ``X`` may be a 2-D array (one signal [m/s²] per row), a list of 1-D
 arrays (lengths may differ), a :class:`pandas.Series` of arrays, or a
 :class:`pandas.DataFrame` with a ``signal`` column and optionally a
-``rpm`` column (per-row speed, e.g. several operating points).
+``rotation_frequency`` column (per-row rotation frequency [Hz], e.g.
+several operating points).
+
+``transform`` returns an ndarray (one row per signal, columns
+:meth:`~IndicatorTransformer.get_feature_names_out`) by default and a
+DataFrame after ``set_output(transform="pandas")`` (scikit-learn's
+``_SetOutputMixin``, part of ``TransformerMixin``).
 
 ``fit`` learns the healthy baseline of the residual variance for NA4*
 (Decker et al. 1994): the mean residual variance of the training signals,
@@ -29,54 +36,83 @@ from gearvib.errors import ParameterError
 from gearvib.signals.indicators import INDICATOR_NAMES, cracked_gear, indicators
 from gearvib.signals.tsa import residual_signal, tsa
 
+__all__ = ["IndicatorTransformer"]
 
-def _rows(X: Any) -> tuple[list[np.ndarray], list[float | None], Any]:
-    """Signals, per-row speeds (or None) and an index from any accepted ``X``."""
+
+def _rows(X: Any) -> tuple[list[np.ndarray], list[float | None]]:
+    """Signals and per-row rotation frequencies [Hz] (or None) from any accepted ``X``."""
     if isinstance(X, pd.DataFrame):
         if "signal" not in X.columns:
             raise ParameterError("X", f"columns {list(X.columns)}", "must have a 'signal' column")
+        if "rpm" in X.columns and "rotation_frequency" not in X.columns:
+            raise ParameterError("X", "an 'rpm' column",
+                                 "give the per-row speed as a 'rotation_frequency' column [Hz] "
+                                 "(= rpm / 60)")
         sig = [np.asarray(s, dtype=float) for s in X["signal"]]
-        rpm = [float(v) for v in X["rpm"]] if "rpm" in X.columns else [None] * len(sig)
-        return sig, rpm, X.index
+        f = ([float(v) for v in X["rotation_frequency"]] if "rotation_frequency" in X.columns
+             else [None] * len(sig))
+        return sig, f
     if isinstance(X, pd.Series):
-        return [np.asarray(s, dtype=float) for s in X], [None] * len(X), X.index
+        return [np.asarray(s, dtype=float) for s in X], [None] * len(X)
     if isinstance(X, np.ndarray) and X.dtype != object:
         if X.ndim != 2:
             raise ParameterError("X", f"shape {X.shape}", "must be 2-D: one signal per row")
-        return list(X.astype(float)), [None] * X.shape[0], None
+        return list(X.astype(float)), [None] * X.shape[0]
     if isinstance(X, Sequence | np.ndarray):
         sig = [np.asarray(s, dtype=float) for s in X]
-        return sig, [None] * len(sig), None
+        return sig, [None] * len(sig)
     raise ParameterError("X", type(X).__name__,
                          "must be a 2-D array, a list of arrays, a Series or a DataFrame")
 
 
 class IndicatorTransformer(TransformerMixin, BaseEstimator):
-    """Turn signals into a :class:`pandas.DataFrame` of indicators (one row per signal).
+    """Turn signals into a table of indicators (one row per signal).
 
     Parameters
     ----------
     fs : float
         Sampling frequency [Hz].
-    rpm : float
-        Speed [rpm] of the shaft of the gear with ``teeth`` teeth (overridden
-        per row by an ``rpm`` column of a DataFrame ``X``).
+    rotation_frequency : float
+        Rotation frequency [Hz] of the shaft of the gear with ``teeth`` teeth
+        (overridden per row by a ``rotation_frequency`` column of a DataFrame
+        ``X``); default 500 rpm = 8.33 Hz.
     teeth, teeth_mate : int
         Teeth of that gear and of its mate.
     cracked : {"gear", "mate"}
         Which gear is analysed.
     indicators : sequence of str, optional
-        Columns to output (default: all of :data:`INDICATOR_NAMES`).
+        Columns to output (default: all of :data:`INDICATOR_NAMES`); only
+        these are computed.
     band : (low, high), optional
         Envelope band [Hz].
+
+    Attributes
+    ----------
+    baseline_variance_ : float
+        Healthy residual variance [(m/s²)²] (NA4*), learnt by :meth:`fit`.
+
+    References
+    ----------
+    Decker, Handschuh & Zakrajsek (1994), NASA TM-106553 (NA4*; no DOI);
+    Pedregosa et al. (2011), J. Mach. Learn. Res. 12, 2825–2830 (scikit-learn; no DOI).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> X = np.random.default_rng(0).standard_normal((3, 20000))
+    >>> tr = IndicatorTransformer(fs=20000.0, indicators=["rms", "kurtosis"]).fit(X)
+    >>> tr.transform(X).shape
+    (3, 2)
+    >>> list(tr.set_output(transform="pandas").transform(X).columns)
+    ['rms', 'kurtosis']
     """
 
-    def __init__(self, fs: float = 20000.0, rpm: float = 500.0, teeth: int = 66,
-                 teeth_mate: int | None = None, cracked: str = "gear",
+    def __init__(self, fs: float = 20000.0, rotation_frequency: float = 500.0 / 60.0,
+                 teeth: int = 66, teeth_mate: int | None = None, cracked: str = "gear",
                  indicators: Sequence[str] | None = None,
                  band: tuple[float, float] | None = None) -> None:
         self.fs = fs
-        self.rpm = rpm
+        self.rotation_frequency = rotation_frequency
         self.teeth = teeth
         self.teeth_mate = teeth_mate
         self.cracked = cracked
@@ -92,9 +128,22 @@ class IndicatorTransformer(TransformerMixin, BaseEstimator):
         return names
 
     def fit(self, X: Any, y: Any = None) -> IndicatorTransformer:
-        """Learn the healthy residual variance ``baseline_variance_`` [(m/s²)²] for NA4*."""
+        """Learn the healthy residual variance ``baseline_variance_`` [(m/s²)²] for NA4*.
+
+        Parameters
+        ----------
+        X : array, list of arrays, Series or DataFrame
+            Signals [m/s²] (module docstring).
+        y : array_like, optional
+            Labels; only rows with ``y == 0`` count when some are 0.
+
+        Returns
+        -------
+        IndicatorTransformer
+            ``self``.
+        """
         self._names()
-        sig, rpms, _ = _rows(X)
+        sig, freqs = _rows(X)
         if not sig:
             raise ParameterError("X", "0 signals", "must hold at least one signal")
         keep = np.ones(len(sig), dtype=bool)
@@ -105,30 +154,55 @@ class IndicatorTransformer(TransformerMixin, BaseEstimator):
             if np.any(yy == 0):
                 keep = yy == 0
         variances = []
-        for s, r, k in zip(sig, rpms, keep, strict=True):
+        for s, f, k in zip(sig, freqs, keep, strict=True):
             if not k:
                 continue
-            rpm_c, z = cracked_gear(self.rpm if r is None else r, self.teeth, self.teeth_mate,
-                                    self.cracked)
-            rev = tsa(s, self.fs, rpm_c).signal
+            f_c, z = cracked_gear(rotation_frequency=self.rotation_frequency if f is None else f,
+                                  teeth=self.teeth, teeth_mate=self.teeth_mate,
+                                  cracked=self.cracked)
+            rev = tsa(s, self.fs, rotation_frequency=f_c).signal
             variances.append(float(np.var(residual_signal(rev, z))))
         self.baseline_variance_ = float(np.mean(variances))
-        self.feature_names_out_ = np.array(self._names(), dtype=object)
+        self.n_features_out_ = len(self._names())
         return self
 
-    def transform(self, X: Any) -> pd.DataFrame:
-        """One row of indicators per signal (columns :meth:`get_feature_names_out`)."""
+    def transform(self, X: Any) -> np.ndarray:
+        """One row of indicators per signal, columns :meth:`get_feature_names_out`.
+
+        Parameters
+        ----------
+        X : array, list of arrays, Series or DataFrame
+            Signals [m/s²] (module docstring).
+
+        Returns
+        -------
+        ndarray, shape (n_signals, n_indicators)
+            Or a DataFrame after ``set_output(transform="pandas")`` (the
+            index of a DataFrame ``X`` kept).
+        """
         check_is_fitted(self, "baseline_variance_")
         names = self._names()
-        sig, rpms, index = _rows(X)
-        rows = []
-        for s, r in zip(sig, rpms, strict=True):
-            d = indicators(s, self.fs, self.rpm if r is None else r, self.teeth,
-                           teeth_mate=self.teeth_mate, cracked=self.cracked, band=self.band,
+        sig, freqs = _rows(X)
+        out = np.empty((len(sig), len(names)))
+        for i, (s, f) in enumerate(zip(sig, freqs, strict=True)):
+            d = indicators(s, self.fs,
+                           rotation_frequency=self.rotation_frequency if f is None else f,
+                           teeth=self.teeth, names=names, teeth_mate=self.teeth_mate,
+                           cracked=self.cracked, band=self.band,
                            baseline_variance=self.baseline_variance_)
-            rows.append([d[n] for n in names])
-        return pd.DataFrame(rows, columns=names, index=index)
+            out[i] = [d[n] for n in names]
+        return out
 
     def get_feature_names_out(self, input_features: Any = None) -> np.ndarray:
-        """Names of the output columns."""
+        """Names of the output columns (the indicator names), an object array.
+
+        Parameters
+        ----------
+        input_features : ignored
+            scikit-learn API.
+
+        Returns
+        -------
+        ndarray of str
+        """
         return np.array(self._names(), dtype=object)

@@ -35,7 +35,7 @@ def test_json_is_one_object_with_the_api_values(tmp_path, capsys, suffix):
     obj = json.loads(out)
     for k in ("rms", "kurtosis", "crest_factor", "fm4", "na4", "sideband_index"):
         assert k in obj
-    ref = indicators(x, FS, 500.0, 66, teeth_mate=59)
+    ref = indicators(x, FS, rotation_frequency=500 / 60, teeth=66, teeth_mate=59)
     tol = 1e-12 if suffix != ".csv" else 1e-6  # CSV stores 18 significant digits
     assert obj["kurtosis"] == pytest.approx(ref["kurtosis"], rel=tol)
     assert obj["sideband_index"] == pytest.approx(0.1, rel=0.05)

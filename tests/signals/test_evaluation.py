@@ -130,12 +130,13 @@ def test_indicator_table_and_evaluation_on_synthetic_gear_signals():
 
     from .synth import gear_signal
 
-    cases = pd.DataFrame([{"mill": m, "severity": s, "seed": k, "rpm": 500.0}
+    cases = pd.DataFrame([{"mill": m, "severity": s, "seed": k, "rotation_frequency": 500 / 60}
                           for m in (False, True) for s in (0.0, 2.0) for k in range(4)])
     signals = [gear_signal(duration=1.0, crack=r.severity, seed=int(r.seed) + 10 * r.mill,
                            impulse_rate=20.0 if r.mill else 0.0, impulse_amp=20.0)
                for r in cases.itertuples()]
-    tab = indicator_table(cases, signals, fs=20000.0, teeth=66, rpm="rpm")
+    tab = indicator_table(cases, signals, fs=20000.0, teeth=66,
+                          rotation_frequency="rotation_frequency")
     assert len(tab) == len(cases) and {"mill", "severity", "fm4", "kurtosis"} <= set(tab.columns)
     res = evaluate_indicators(tab, ["fm4", "kurtosis", "impulse_ratio"],
                               operating_point=["mill"], environment="mill")

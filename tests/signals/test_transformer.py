@@ -17,7 +17,8 @@ FS = 20000.0
 
 
 def test_params_clone_and_feature_names():
-    tr = IndicatorTransformer(fs=FS, rpm=500.0, teeth=66, indicators=["rms", "fm4"])
+    tr = IndicatorTransformer(fs=FS, rotation_frequency=500 / 60, teeth=66,
+                              indicators=["rms", "fm4"])
     c = clone(tr)
     assert c.get_params() == tr.get_params()
     assert list(tr.get_feature_names_out()) == ["rms", "fm4"]
@@ -31,19 +32,20 @@ def test_fit_learns_the_healthy_residual_variance():
     sigma, rpm, dur = 2.0, 600.0, 5.0  # R = 50 revolutions of 2000 samples
     rng = np.random.default_rng(32)
     X = [sigma * rng.standard_normal(int(dur * FS)) for _ in range(4)]
-    tr = IndicatorTransformer(fs=FS, rpm=rpm, teeth=40).fit(X)
+    tr = IndicatorTransformer(fs=FS, rotation_frequency=rpm / 60, teeth=40).fit(X)
     assert tr.baseline_variance_ == pytest.approx(sigma**2 / 50, rel=0.05)
     # with labels only y == 0 rows count
     y = np.array([0, 0, 1, 1])
     X2 = X[:2] + [10 * X[2], 10 * X[3]]
-    tr2 = IndicatorTransformer(fs=FS, rpm=rpm, teeth=40).fit(X2, y)
+    tr2 = IndicatorTransformer(fs=FS, rotation_frequency=rpm / 60, teeth=40).fit(X2, y)
     assert tr2.baseline_variance_ == pytest.approx(sigma**2 / 50, rel=0.05)
 
 
 def test_transform_table_and_per_row_rpm():
     xs = [gear_signal(duration=1.5, rpm=r, seed=s) for r, s in ((500.0, 1), (600.0, 2))]
-    X = pd.DataFrame({"signal": xs, "rpm": [500.0, 600.0]}, index=["a", "b"])
-    out = IndicatorTransformer(fs=FS, teeth=66).fit(X).transform(X)
+    X = pd.DataFrame({"signal": xs, "rotation_frequency": [500 / 60, 600 / 60]},
+                     index=["a", "b"])
+    out = IndicatorTransformer(fs=FS, teeth=66).set_output(transform="pandas").fit(X).transform(X)
     assert list(out.columns) == list(INDICATOR_NAMES)
     assert list(out.index) == ["a", "b"]
     # the AM at each row's own shaft rate is found: sidebands 0.1 × 0.5 each side
@@ -56,7 +58,8 @@ def test_pipeline_separates_cracked_from_healthy():
     X = [gear_signal(duration=1.0, crack=c, seed=i) for i, c in enumerate(sev)]
     y = (np.array(sev) > 0).astype(int)
     pipe = make_pipeline(
-        IndicatorTransformer(fs=FS, rpm=500.0, teeth=66, indicators=["fm4", "kurtosis", "na4"]),
+        IndicatorTransformer(fs=FS, rotation_frequency=500 / 60, teeth=66,
+                             indicators=["fm4", "kurtosis", "na4"]),
         StandardScaler(), LogisticRegression())
     pipe.fit(X, y)
     assert pipe.score(X, y) == 1.0

@@ -29,7 +29,7 @@ def test_tsa_lowers_noise_rms_by_sqrt_revolutions(sigma):
     n = n_rev * m + 37
     t = np.arange(n) / fs
     x = periodic(t * rpm / 60) + sigma * np.random.default_rng(9).standard_normal(n)
-    res = tsa(x, fs, rpm)
+    res = tsa(x, fs, rotation_frequency=rpm / 60)
     assert res.revolutions == n_rev and res.samples_per_rev == m
     noise = res.signal - periodic(np.arange(m) / m)
     # RMS estimate over M samples: relative sd 1/sqrt(2M) ~ 2 %
@@ -41,13 +41,13 @@ def test_angle_resampling_off_grid_and_variable_speed():
     n = 40000
     t = np.arange(n) / fs
     # constant 437 rpm: 1372.99 samples per revolution, not an integer
-    res = tsa(periodic(t * 437 / 60), fs, 437.0)
+    res = tsa(periodic(t * 437 / 60), fs, rotation_frequency=437 / 60)
     ref = periodic(np.arange(res.samples_per_rev) / res.samples_per_rev)
     assert np.max(np.abs(res.signal - ref)) < 1e-3
     # speed ramp 400 -> 600 rpm, the waveform is periodic in angle
     rpm = np.linspace(400.0, 600.0, n)
     theta = np.concatenate(([0.0], np.cumsum((rpm[1:] + rpm[:-1]) / 2 / 60) / fs))
-    res = tsa(periodic(theta), fs, rpm, samples_per_rev=1024)
+    res = tsa(periodic(theta), fs, rotation_frequency=rpm / 60, samples_per_rev=1024)
     ref = periodic(np.arange(1024) / 1024)
     assert np.max(np.abs(res.signal - ref)) < 1e-3
 
@@ -73,7 +73,7 @@ def test_fm4_of_noise_only_difference_signal_is_about_3():
     fs, rpm = 48000.0, 500.0  # 5760 samples per revolution
     n = 5760 * 20
     x = np.random.default_rng(10).standard_normal(n)
-    d = difference_signal(tsa(x, fs, rpm).signal, 66)
+    d = difference_signal(tsa(x, fs, rotation_frequency=rpm / 60).signal, 66)
     assert fm4(d) == pytest.approx(3.0, abs=4 * np.sqrt(24 / d.size))
 
 
@@ -82,7 +82,7 @@ def test_nonsynchronous_removes_the_cyclic_part():
     n = 1200 * 30
     t = np.arange(n) / fs
     noise = 0.1 * np.random.default_rng(11).standard_normal(n)
-    ns = nonsynchronous(periodic(t * rpm / 60) + noise, fs, rpm)
+    ns = nonsynchronous(periodic(t * rpm / 60) + noise, fs, rotation_frequency=rpm / 60)
     # what is left is the noise minus its own (1/R-variance) average
     assert np.std(ns) == pytest.approx(0.1 * np.sqrt(1 - 1 / 30), rel=0.03)
 
@@ -97,18 +97,18 @@ def test_band_envelope_of_am_tsa():
 
 def test_too_few_revolutions_is_an_error_naming_the_signal():
     with pytest.raises(ParameterError) as e:
-        tsa(np.ones(3000), 20000.0, 500.0)  # 0.15 s = 1.25 revolutions
+        tsa(np.ones(3000), 20000.0, rotation_frequency=500 / 60)  # 0.15 s = 1.25 revolutions
     assert e.value.name == "signal" and "revolutions" in str(e.value)
     with pytest.raises(ParameterError) as e:
-        tsa(np.ones(30000), 20000.0, 500.0, min_revolutions=20)
+        tsa(np.ones(30000), 20000.0, rotation_frequency=500 / 60, min_revolutions=20)
     assert e.value.name == "signal"
 
 
-@pytest.mark.parametrize("rpm", [0.0, -10.0, np.nan, "fast"])
-def test_bad_rpm(rpm):
+@pytest.mark.parametrize("f", [0.0, -10.0, np.nan, "fast"])
+def test_bad_rotation_frequency(f):
     with pytest.raises(ParameterError) as e:
-        tsa(np.ones(30000), 20000.0, rpm)
-    assert e.value.name == "rpm"
+        tsa(np.ones(30000), 20000.0, rotation_frequency=f)
+    assert e.value.name == "rotation_frequency"
 
 
 def test_mesh_order_above_tsa_nyquist():
@@ -124,7 +124,8 @@ def test_nonsynchronous_removes_both_shafts():
     sync = (periodic(t * f_in) + 0.5 * np.cos(2 * np.pi * 3 * f_out * t)
             + 0.3 * np.cos(2 * np.pi * 59 * f_out * t + 1.0))
     noise = 0.05 * np.random.default_rng(33).standard_normal(n)
-    ns = nonsynchronous(sync + noise, fs, 500.0, other_rpm=500.0 * 66 / 59)
+    ns = nonsynchronous(sync + noise, fs, rotation_frequency=500 / 60,
+                        other_rotation_frequency=500 / 60 * 66 / 59)
     # R = 50 and 55 revolutions: what remains is the noise, less ~1/R of its variance
     assert np.std(ns) == pytest.approx(0.05, rel=0.05)
-    assert np.std(nonsynchronous(sync + noise, fs, 500.0)) > 0.3  # output shaft part stays
+    assert np.std(nonsynchronous(sync + noise, fs, rotation_frequency=500 / 60)) > 0.3  # output shaft part stays
