@@ -66,8 +66,10 @@ def main() -> None:
         res = {}
         for name in ("numpy", "pyfftw"):
             fft_backend.set_backend(name)
-            indicators(x, FS, rotation_frequency=RPM / 60, teeth=TEETH, teeth_mate=59)  # warm-up
-            res[name] = best_of(lambda x=x: indicators(x, FS, rotation_frequency=RPM / 60, teeth=TEETH, teeth_mate=59))
+            indicators(x, FS, rotation_frequency=RPM / 60, teeth=TEETH,
+                       teeth_mate=59)  # warm-up
+            res[name] = best_of(lambda x=x: indicators(x, FS, rotation_frequency=RPM / 60,
+                                                       teeth=TEETH, teeth_mate=59))
         fft_backend.set_backend("auto")
         goal = "  (goal < 1 s)" if n == 200_000 else ""
         print(f"all indicators, {what}: numpy {res['numpy']:.3f} s, "

@@ -110,7 +110,8 @@ def make_blind_pipeline(fs: float, *, classifier: str = "logistic", random_state
     """Indicators → finite → impute → scale → classifier (see the module docstring).
 
     ``fs`` [Hz]; ``indicator_kwargs`` go to :func:`indicator_step`
-    (``rotation_frequency`` [Hz], ``teeth``, ``teeth_mate``, ``cracked``, ``band`` [Hz], ``indicators``).
+    (``rotation_frequency`` [Hz], ``teeth``, ``teeth_mate``, ``cracked``, ``band`` [Hz],
+    ``indicators``).
     """
     check_choice("classifier", classifier, CLASSIFIERS)
     return Pipeline([

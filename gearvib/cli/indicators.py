@@ -45,7 +45,8 @@ def _get(d: Any, *path: str) -> Any:
 
 
 #: names the layers below give parameters -> the flags of this command
-FLAGS = {"rpm": "--rpm", "rotation_frequency": "--rpm", "teeth": "--teeth", "teeth_mate": "--teeth-mate",
+FLAGS = {"rpm": "--rpm", "rotation_frequency": "--rpm", "teeth": "--teeth",
+         "teeth_mate": "--teeth-mate",
          "cracked": "--cracked", "band": "--band", "fs": "--fs"}
 
 
@@ -149,8 +150,8 @@ def register(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gearvib.io import atomic_path, channel_unit, check_output_path, load_signals, provenance
-    from gearvib.signals import indicators
     from gearvib.model.mesh import mesh_frequency
+    from gearvib.signals import indicators
 
     if args.out:
         out = check_output_path(args.out, flag="--out", suffixes=(".json",),
@@ -171,8 +172,8 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"channel {name} of {args.file}", exc.value, exc.valid) from None
     unit = channel_unit(name)
     meta = {"file": str(args.file), "channel": name, "channel_unit": unit, "fs": sig.fs, **g,
-            "mesh_frequency": mesh_frequency(teeth=g["teeth"],
-                                              rotation_frequency=g["rpm"] / 60.0), "band": args.band,
+            "mesh_frequency": mesh_frequency(teeth=g["teeth"], rotation_frequency=g["rpm"] / 60.0),
+            "band": args.band,
             "units": indicator_units(unit)}
     obj = {**res, "meta": meta}
     if args.out:

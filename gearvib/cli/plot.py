@@ -91,9 +91,9 @@ def run(args: argparse.Namespace) -> int:
 
     from gearvib.errors import check_int, check_range
     from gearvib.io import channel_unit, check_output_path, load_signals
+    from gearvib.model.mesh import mesh_frequency
     from gearvib.signals import amplitude_spectrum, envelope_stft, spectrogram
     from gearvib.signals._plotting import save_figure
-    from gearvib.model.mesh import mesh_frequency
 
     out = Path(args.out) if args.out else Path(args.file).with_name(
         f"{Path(args.file).stem}_{args.kind}.png")

@@ -63,7 +63,8 @@ def _rows(value: Any, axis: int, lead: tuple[int, ...], name: str) -> np.ndarray
                              f"{lead} and one signal axis")
     m = np.ascontiguousarray(np.moveaxis(a, axis, -1))
     if m.shape[:-1] != lead:
-        raise ParameterError(name, f"shape {a.shape}", f"must have the signal's leading shape {lead}")
+        raise ParameterError(name, f"shape {a.shape}",
+                             f"must have the signal's leading shape {lead}")
     return m.reshape(-1, m.shape[-1])
 
 

@@ -1,4 +1,4 @@
-"""All condition indicators of a signal in one call: ``indicators(x, fs, rotation_frequency=, teeth=)``.
+"""All condition indicators of a signal in one call: ``indicators(x, fs, ...)``.
 
 The gear analysed is the *cracked* one: by default the gear of ``teeth``
 teeth on the shaft whose rotation frequency is ``rotation_frequency`` [Hz]

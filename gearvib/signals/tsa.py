@@ -64,6 +64,16 @@ __all__ = ["TSAResult", "angle_resample", "band_envelope", "difference_signal", 
 class TSAResult:
     """One revolution of time-synchronous average (per signal for N-D input).
 
+    Examples
+    --------
+    Two channels of 1 s at 20 kHz, 500 rpm: 8 revolutions of 2400 samples each.
+
+    >>> import numpy as np
+    >>> res = tsa(np.random.default_rng(0).standard_normal((2, 20000)), 20000.0,
+    ...           rotation_frequency=500 / 60)
+    >>> res.signal.shape, res.revolutions, round(res.shaft_frequency, 4)
+    ((2, 2400), 8, 8.3333)
+
     Attributes
     ----------
     signal : ndarray, shape (..., samples_per_rev)

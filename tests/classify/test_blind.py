@@ -10,7 +10,7 @@ from gearvib.classify.evaluation import grouped_cv
 from gearvib.classify.oracle import oracle_label
 from gearvib.errors import ParameterError
 
-from .synth import FC, FM, FS, RPM, TEETH, components
+from .synth import FC, FM, FS, TEETH, components
 
 REGIMES = {  # kwargs of synth.components; oracle labels come from the oracle, not from here
     "gauss": dict(mill_sigma=0.3, noise_sigma=0.3),

@@ -28,7 +28,8 @@ def test_contact_ratio_hand_computation():
 
 
 def test_mesh_frequency_paper_value():
-    assert mesh_frequency(teeth=66, rotation_frequency=500 / 60) == pytest.approx(550.0)  # §4.2: Gmf = 550 Hz
+    # §4.2: Gmf = 550 Hz
+    assert mesh_frequency(teeth=66, rotation_frequency=500 / 60) == pytest.approx(550.0)
 
 
 def test_square_wave_mean_and_duty():

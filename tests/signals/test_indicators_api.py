@@ -1,4 +1,7 @@
-"""indicators(signal, fs, rotation_frequency=, teeth=, ...) -> dict: keys, definitions, the cracked shaft, errors."""
+"""indicators(signal, fs, rotation_frequency=, teeth=, ...) -> dict.
+
+Keys, definitions, the cracked shaft, errors.
+"""
 
 import math
 
@@ -50,7 +53,8 @@ def test_cracked_mate_uses_the_other_shaft():
     t = np.arange(int(6 * FS)) / FS
     f_mate = RPM / 60 * Z / ZM
     x = (1 + 0.2 * np.cos(2 * np.pi * f_mate * t)) * np.cos(2 * np.pi * 550.0 * t)
-    on_mate = indicators(x, FS, rotation_frequency=RPM / 60, teeth=Z, teeth_mate=ZM, cracked="mate", min_revolutions=2)
+    on_mate = indicators(x, FS, rotation_frequency=RPM / 60, teeth=Z, teeth_mate=ZM,
+                         cracked="mate", min_revolutions=2)
     on_gear = indicators(x, FS, rotation_frequency=RPM / 60, teeth=Z, teeth_mate=ZM)
     assert on_mate["sideband_index"] == pytest.approx(0.1, rel=0.02)
     assert on_gear["sideband_index"] < 0.01

@@ -65,3 +65,33 @@ def test_pipeline_separates_cracked_from_healthy():
     assert pipe.score(X, y) == 1.0
     X_new = [gear_signal(duration=1.0, crack=c, seed=100 + i) for i, c in enumerate((0, 1.5))]
     np.testing.assert_array_equal(pipe.predict(X_new), [0, 1])
+
+
+def test_default_output_is_an_array_and_set_output_gives_a_dataframe():
+    X = np.stack([gear_signal(duration=1.0, seed=s) for s in range(2)])
+    names = ["rms", "kurtosis", "fm4"]
+    tr = IndicatorTransformer(fs=FS, teeth=66, indicators=names).fit(X)
+    a = tr.transform(X)
+    assert type(a) is np.ndarray and a.shape == (2, 3)
+    # the columns are the indicators, in the order asked (independent check of rms, kurtosis)
+    np.testing.assert_allclose(a[:, 0], np.sqrt(np.mean(X**2, axis=1)), rtol=1e-12)
+    Xc = X - X.mean(axis=1, keepdims=True)
+    np.testing.assert_allclose(a[:, 1], np.mean(Xc**4, axis=1) / np.mean(Xc**2, axis=1) ** 2,
+                               rtol=1e-12)
+    df = tr.set_output(transform="pandas").transform(X)
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == names
+    np.testing.assert_array_equal(df.to_numpy(), a)
+    # a DataFrame X keeps its index; the config survives clone (Pipeline CV clones)
+    Xd = pd.DataFrame({"signal": list(X)}, index=["p", "q"])
+    out = clone(tr).fit(Xd).transform(Xd)
+    assert list(out.index) == ["p", "q"] and list(out.columns) == names
+    assert list(tr.set_output(transform="default").get_feature_names_out()) == names
+
+
+def test_an_rpm_column_is_refused_not_read_as_hz():
+    X = pd.DataFrame({"signal": [gear_signal(duration=1.0)], "rpm": [500.0]})
+    with pytest.raises(ParameterError) as e:
+        IndicatorTransformer(fs=FS, teeth=66).fit(X)
+    assert e.value.name == "X" and "rotation_frequency" in str(e.value)
+    with pytest.raises(TypeError):
+        IndicatorTransformer(fs=FS, rpm=500.0)  # the old keyword is gone, not reinterpreted

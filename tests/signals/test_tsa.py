@@ -128,4 +128,5 @@ def test_nonsynchronous_removes_both_shafts():
                         other_rotation_frequency=500 / 60 * 66 / 59)
     # R = 50 and 55 revolutions: what remains is the noise, less ~1/R of its variance
     assert np.std(ns) == pytest.approx(0.05, rel=0.05)
-    assert np.std(nonsynchronous(sync + noise, fs, rotation_frequency=500 / 60)) > 0.3  # output shaft part stays
+    # the output shaft part stays
+    assert np.std(nonsynchronous(sync + noise, fs, rotation_frequency=500 / 60)) > 0.3

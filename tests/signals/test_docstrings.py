@@ -1,0 +1,62 @@
+"""Every public callable of gearvib.signals documents itself with a runnable example.
+
+Public = listed in its module's ``__all__`` (every module of the package
+has one; the test fails for a module without) and defined in that module.
+The examples run under ``pytest --doctest-modules gearvib`` (``make test``).
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+
+import pytest
+
+import gearvib.signals
+
+MODULES = [importlib.import_module(f"gearvib.signals.{m.name}")
+           for m in pkgutil.iter_modules(gearvib.signals.__path__) if not m.name.startswith("_")]
+
+
+def _public(mod):
+    for name in mod.__all__:
+        obj = getattr(mod, name)
+        if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == mod.__name__:
+            yield name, obj
+
+
+@pytest.mark.parametrize("mod", MODULES, ids=lambda m: m.__name__)
+def test_module_declares_its_public_api(mod):
+    assert hasattr(mod, "__all__"), f"{mod.__name__} has no __all__"
+    public = {n for n, o in vars(mod).items()
+              if not n.startswith("_") and (inspect.isfunction(o) or inspect.isclass(o))
+              and o.__module__ == mod.__name__}
+    assert public <= set(mod.__all__), f"public but not in __all__: {public - set(mod.__all__)}"
+
+
+@pytest.mark.parametrize("mod", MODULES, ids=lambda m: m.__name__)
+def test_every_public_callable_has_numpydoc_sections_and_an_example(mod):
+    missing = []
+    for name, obj in _public(mod):
+        doc = inspect.getdoc(obj) or ""
+        lines = doc.splitlines()
+        has_examples = any(a.strip() == "Examples" and b.strip().startswith("---")
+                           for a, b in zip(lines, lines[1:], strict=False))
+        if not has_examples or ">>> " not in doc.split("Examples", 1)[-1]:
+            missing.append(f"{name}: no Examples section with >>>")
+        if inspect.isfunction(obj):
+            params = [p for p in inspect.signature(obj).parameters if p not in ("self",)]
+            if params and "Parameters\n----------" not in doc:
+                missing.append(f"{name}: no Parameters section")
+            if "Returns\n-------" not in doc:
+                missing.append(f"{name}: no Returns section")
+    assert not missing, "\n".join(missing)
+
+
+def test_the_checker_sees_a_missing_example():
+    def f(x):
+        """Just a summary."""
+
+    doc = inspect.getdoc(f)
+    assert "Examples" not in doc
