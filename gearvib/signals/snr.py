@@ -8,6 +8,10 @@ spectrum (Hann window) and, for ``h = 1 … H``,
 * ``P_h = max S(f)`` over ``|f − h f_c| <= tol`` (default one bin each side),
 * ``N_h = median S(f)`` over ``tol < |f − h f_c| <= f_c / 2``,
 
+(a bin at exactly a limit — ``h f_c`` on a half or whole bin, e.g. 8.33 Hz
+on a record of 1.5 s — counts as inside, within 10⁻⁹ of a bin, so that
+round-off in ``f_c`` cannot move it from one side to the other)
+
 .. math::
 
     \\mathrm{SNR} = 10 \\log_{10} \\frac{\\sum_h P_h^2}{\\sum_h N_h^2}\\ \\mathrm{dB}.
@@ -99,6 +103,7 @@ def envelope_snr(x: Any, fs: float, rotation_frequency: float, *, band: Any = No
                              f"must exceed 2 (tol + df) = {2 * (tol + df):g} Hz: the record is "
                              "too short to separate its harmonics")
     fmax = min(b[1] - b[0], fs / 2)
+    eps = 1e-9 * df  # a bin exactly at a limit (h f_c on a half bin) is inside, whatever round-off
     sig = 0.0
     noise = 0.0
     f = ses.freqs
@@ -107,8 +112,9 @@ def envelope_snr(x: Any, fs: float, rotation_frequency: float, *, band: Any = No
         if c + fc / 2 > fmax:
             break
         dist = np.abs(f - c)
-        sig += float(ses.amplitude[dist <= tol].max()) ** 2
-        noise += float(np.median(ses.amplitude[(dist > tol) & (dist <= fc / 2)])) ** 2
+        near = dist <= tol + eps
+        sig += float(ses.amplitude[near].max()) ** 2
+        noise += float(np.median(ses.amplitude[~near & (dist <= fc / 2 + eps)])) ** 2
     if sig == 0.0 and noise == 0.0:
         raise ParameterError("rotation_frequency", fc,
                              f"its first harmonic band must lie inside the envelope band width "
