@@ -38,7 +38,7 @@ import dataclasses
 import functools
 import hashlib
 import json
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,6 +47,8 @@ import numpy as np
 
 from gearvib.errors import EngineError, ParameterError, check_range
 from gearvib.io import CHANNEL_RE, MillForces, atomic_path, code_version, plain
+from gearvib.mill.engines import NO_MILL
+from gearvib.progress import Progress
 
 #: channels stored by default (paper: nodes 4 and 5; x and y)
 DEFAULT_CHANNELS = ("node4_x", "node4_y", "node5_x", "node5_y")
@@ -227,7 +229,7 @@ class Components:
 # the stages
 # ---------------------------------------------------------------------------
 def mill_stage(case: MillCase, *, cache: StageCache | None = None,
-               progress: Callable[[float], None] | None = None,
+               progress: Progress = None,
                threads: int | None = None,
                log_path: str | Path | None = None) -> tuple[MillForces | None, dict[str, Any]]:
     """Run (or reuse) the DEM mill of ``case``: the forces record and its summary.
@@ -238,13 +240,15 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
         Scene, run settings and engine; ``engine="none"`` returns ``(None, {})``.
     cache : StageCache, optional
         Where results are kept by :attr:`MillCase.key`.
-    progress : callable, optional
-        Fraction-done callback (see :mod:`gearvib.progress`).
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress` (None/False silent, True a bar, a
+        callable receiving the fraction done).
     threads : int, optional
         Threads for the engine (results do not depend on it); default: the
         run settings' own.
     log_path : path, optional
-        Yade's log file (Yade engine only).
+        The engine's log file (engines that write one: ``log_suffix`` in
+        :mod:`gearvib.mill.engines`, e.g. Yade); ignored by the others.
 
     Returns
     -------
@@ -253,7 +257,7 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
     summary : dict
         The mill run's summary (CAF [N], power [W], drop height [m] …).
     """
-    if case.engine == "none":
+    if case.engine == NO_MILL:
         return None, {}
     cache = cache or StageCache(None)
     key = case.key
@@ -263,11 +267,12 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
         forces = MillForces(hit["time"], hit["force_x"], hit["force_y"], hit["torque"],
                             meta=meta.get("forces_meta", {}))
         return forces, meta.get("summary", {})
-    from gearvib.mill import run_mill
+    from gearvib.mill.engines import get_engine
 
+    engine = get_engine(case.engine)
     run = case.run if threads is None else dataclasses.replace(case.run, threads=threads)
-    extra = {"log_path": Path(log_path)} if (case.engine == "yade" and log_path) else {}
-    result = run_mill(case.scene, run, engine=case.engine, progress=progress, **extra)
+    extra = {"log_path": Path(log_path)} if (log_path and engine.log_suffix) else {}
+    result = engine.run(case.scene, run, progress=progress, **extra)
     forces = result.to_forces()
     summary = plain(result.summary(), nan_to_none=True)
     cache.store("mill", key, {"time": forces.time, "force_x": forces.force_x,
@@ -292,7 +297,7 @@ def _torque(case: GearboxCase, forces: MillForces | None) -> float:
 
 
 def gearbox_stage(case: GearboxCase, forces: MillForces | None, *, crack: float | None = None,
-                  progress: bool = False, cache: StageCache | None = None,
+                  progress: Progress = False, cache: StageCache | None = None,
                   forces_key: str = "") -> tuple[np.ndarray, dict[str, Any]]:
     """Noise-free accelerations of ``case.channels`` for one gearbox run.
 
@@ -337,7 +342,7 @@ def gearbox_stage(case: GearboxCase, forces: MillForces | None, *, crack: float 
 
 
 def components_stage(case: GearboxCase, forces: MillForces | None, *,
-                     progress: bool = False, cache: StageCache | None = None) -> Components:
+                     progress: Progress = False, cache: StageCache | None = None) -> Components:
     """The signal of ``case`` and its exact components (module docstring).
 
     Three noise-free gearbox runs (two when δ = 0, one without a record

@@ -50,7 +50,8 @@ class ReportSettings:
     quick : bool
         Apply the designs' ``[quick]`` overrides (short runs).
     engine : str or None
-        DEM engine for every case (``embedded``, ``yade``); ``None``: the designs'.
+        DEM engine for every case (a registered engine,
+        :func:`gearvib.mill.engines.engine_names`); ``None``: the designs'.
     workers : int
         Local Dask worker processes.
     channel : str
@@ -66,7 +67,9 @@ class ReportSettings:
 
     def __post_init__(self) -> None:
         if self.engine is not None:
-            check_choice("engine", self.engine, ("embedded", "yade"))
+            from gearvib.mill.engines import engine_names
+
+            check_choice("engine", self.engine, engine_names())
         check_int("workers", self.workers, 1, 256)
         if not CHANNEL_RE.match(self.channel):
             raise ParameterError("channel", self.channel, "must be a name like node4_y")

@@ -36,6 +36,7 @@ from gearvib.classify.oracle import (
 )
 from gearvib.classify.tables import build_tables, changed_cells
 from gearvib.errors import ParameterError
+from gearvib.progress import Progress, fraction_progress
 
 DEFAULT_CHANNEL = "node4_y"
 
@@ -102,24 +103,27 @@ def _only_prepared(it: Iterator[tuple[Any, Any]]) -> Iterator[tuple[Any, OracleI
 
 def oracle_labels(ds: Any, *, channel: str = DEFAULT_CHANNEL,
                   thresholds: OracleThresholds | None = None, harmonics: int = 5,
-                  progress: Callable[[Any], Any] | None = None) -> pd.DataFrame:
+                  progress: Progress = None) -> pd.DataFrame:
     """The complete cases' manifest rows with the oracle's label and statistics beside each.
 
     A case the oracle cannot label (its record too short for the envelope
     spectrum, …) gets ``label`` None and the reason in ``error``: its cell
-    stays empty. ``progress`` wraps the iterator (e.g. a tqdm bar) if given.
+    stays empty. ``progress``: :data:`gearvib.progress.Progress` over the
+    cases (None/False silent, True a bar on stderr, a callable receiving the
+    fraction of the cases labelled).
     """
     check_channel(ds, channel)
     complete, _ = split_manifest(ds)
     it = _prepared(ds, complete, channel, harmonics)
-    if progress is not None:
-        it = progress(it)
     labels, errors = {}, {}
-    for cid, inp in it:
-        if isinstance(inp, ParameterError):
-            labels[cid], errors[cid] = {"label": None}, str(inp)
-        else:
-            labels[cid], errors[cid] = label_prepared(inp, thresholds).as_dict(), None
+    n = max(len(complete), 1)
+    with fraction_progress(progress, desc="oracle", total=len(complete), unit="case") as update:
+        for k, (cid, inp) in enumerate(it, start=1):
+            if isinstance(inp, ParameterError):
+                labels[cid], errors[cid] = {"label": None}, str(inp)
+            else:
+                labels[cid], errors[cid] = label_prepared(inp, thresholds).as_dict(), None
+            update(k / n)
     out = complete.copy()
     stats = pd.DataFrame([labels[c] for c in out["case_id"]], index=out.index)
     out = pd.concat([out, stats], axis=1)

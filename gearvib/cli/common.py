@@ -53,9 +53,17 @@ def add_mill_operating_point(p: argparse.ArgumentParser, fill: float = 0.30, spe
                    help=f"ball diameter D_b [m] (default: {ball_diameter:g})")
 
 
-def add_engine(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--engine", choices=("embedded", "yade"), default="embedded",
-                   help="DEM engine: 'embedded' (numba, default) or 'yade' (external program)")
+def add_engine(p: argparse.ArgumentParser, default: str | None = "embedded",
+               what: str = "DEM engine") -> None:
+    """``--engine``: the choices and their descriptions read from the engine
+    registry (:mod:`gearvib.mill.engines`) when the parser is built."""
+    from gearvib.mill.engines import engines
+
+    reg = engines()
+    d = "the designs'" if default is None else default
+    p.add_argument("--engine", choices=tuple(reg), default=default,
+                   help=f"{what}: " + "; ".join(f"{k}: {e.description}".replace("%", "%%")
+                                                for k, e in reg.items()) + f" (default: {d})")
 
 
 def add_seed(p: argparse.ArgumentParser, default: int = 0) -> None:

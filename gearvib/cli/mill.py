@@ -44,7 +44,8 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dt", type=float, default=None, metavar="S",
                    help="time step [s] (default: safety x critical step, Eq. 17)")
     p.add_argument("--timeout", type=float, default=None, metavar="S",
-                   help="with --engine yade: kill Yade after S wall-clock seconds [s]")
+                   help="with an engine that takes a timeout (yade): stop it after S "
+                        "wall-clock seconds [s]")
     p.add_argument("--threads", type=int, default=0, metavar="N",
                    help="threads: embedded engine 0 = all cores (parallel kernels from 500 "
                         "balls, bitwise the same result at any count); Yade 0 = one thread "
@@ -60,7 +61,7 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--force", action="store_true",
                    help=f"run even beyond the size limits ({MAX_BALLS} balls, "
-                        f"{MAX_MEMORY_FRACTION:.0%} of the machine's memory; see run_size)")
+                        f"{MAX_MEMORY_FRACTION:.0%}% of the machine's memory; see run_size)")
     common.add_json(p)
 
 
@@ -117,7 +118,7 @@ def _writable_dir(name: str, path: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gearvib.io import check_output_path
-    from gearvib.mill.engine import run_mill
+    from gearvib.mill.engines import engines, get_engine
     from gearvib.mill.liner import liner_mesh
 
     inputs = [("--config", args.config)]
@@ -127,9 +128,12 @@ def run(args: argparse.Namespace) -> int:
                                      suffixes=(".npz", ".parquet"), inputs=inputs)
         if res_path.resolve() == out.resolve():
             raise ParameterError("--result", args.result, "must differ from --out")
-    if args.engine != "yade" and args.timeout is not None:
-        raise ParameterError("--timeout", args.timeout, "must come with --engine yade (the "
-                             "embedded engine runs in this process; stop it with Ctrl-C)")
+    engine = get_engine(args.engine)
+    if args.timeout is not None and not engine.accepts("timeout"):
+        takes = [n for n, e in engines().items() if e.accepts("timeout")]
+        raise ParameterError("--timeout", args.timeout, f"must come with an --engine that takes "
+                             f"a timeout ({', '.join(takes) or 'none registered'}); the "
+                             f"{args.engine} engine does not (stop it with Ctrl-C)")
     if args.timeout is not None:
         check_range("--timeout", args.timeout, 0.0, None, low_inclusive=False, unit="s")
     try:
@@ -138,8 +142,9 @@ def run(args: argparse.Namespace) -> int:
         raise _as_flag_error(exc, args) from None
     if args.vtk is not None:
         check_output_path(args.vtk, flag="--vtk", directory=True)
-    if args.engine == "yade":
-        check_output_path(out.with_suffix(".yade.log"), flag="--out (its Yade log)")
+    log = out.with_suffix(engine.log_suffix) if engine.log_suffix else None
+    if log is not None:  # the engine's log lands next to the forces file
+        check_output_path(log, flag=f"--out (its {args.engine} log)")
     size = check_run_size(scene, settings, args.force)
     liner_mesh(scene)  # an imported liner mesh is checked before any work
     if args.vtk is not None:
@@ -149,22 +154,10 @@ def run(args: argparse.Namespace) -> int:
                 f"({scene.omega:.4g} rad/s), engine {args.engine}; "
                 f"{size['steps']:.3g} steps, ~{size['memory_bytes'] / 2**20:.3g} MiB",
                 quiet=args.json)
-    bar = common.progress(total=1000, desc="mill", unit="‰", enabled=not args.no_progress)
-    state = {"n": 0}
-
-    def tick(frac: float) -> None:
-        k = int(frac * 1000)
-        if k > state["n"]:
-            bar.update(k - state["n"])
-            state["n"] = k
-
-    try:
-        extra = {}
-        if args.engine == "yade":  # Yade's log lands next to the forces file
-            extra = {"log_path": out.with_suffix(".yade.log"), "timeout": args.timeout}
-        result = run_mill(scene, settings, engine=args.engine, progress=tick, **extra)
-    finally:
-        bar.close()
+    extra = {} if log is None or not engine.accepts("log_path") else {"log_path": log}
+    if args.timeout is not None:
+        extra["timeout"] = args.timeout
+    result = engine.run(scene, settings, progress=not args.no_progress, **extra)
     result.to_forces().save(out)
     if args.result is not None:
         result.save(args.result)

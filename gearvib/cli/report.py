@@ -35,8 +35,7 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="no training design: cross-validate the classifiers on the paper design")
     p.add_argument("--full", action="store_true",
                    help="the designs' full record lengths instead of their [quick] settings")
-    p.add_argument("--engine", choices=("embedded", "yade"), default=None,
-                   help="DEM engine for every case (default: the designs', embedded)")
+    common.add_engine(p, default=None, what="DEM engine for every case")
     p.add_argument("--workers", type=int, default=2, metavar="N",
                    help="local Dask worker processes (default: 2)")
     p.add_argument("--channel", default="node4_y",

@@ -12,6 +12,7 @@ import numpy as np
 from gearvib.dataset import store
 from gearvib.errors import ParameterError
 from gearvib.io import atomic_path, code_version
+from gearvib.mill.engines import NO_MILL
 
 EXPORT_FORMATS = (".mat", ".csv", ".npz")
 
@@ -109,7 +110,7 @@ def info(path: str | Path) -> dict[str, Any]:
     }
     if len(m):
         done = ds.complete()
-        with_mill = done[done["engine"] != "none"]
+        with_mill = done[done["engine"] != NO_MILL]
         out["mill_runs"] = int(with_mill["op_id"].nunique())
         out["cases_with_mill"] = int(len(with_mill))
         out["mill_hit_rate"] = (1.0 - out["mill_runs"] / len(with_mill)) if len(with_mill) \

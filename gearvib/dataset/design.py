@@ -25,7 +25,8 @@ A design (``datasets/paper.toml`` is the paper's) has these parts::
     #                 choice = { ball_diameter = [0.03, 0.06] } }
 
 Case keys: ``fill`` [-], ``speed`` [fraction of C_s], ``ball_diameter`` [m],
-``engine`` (``embedded``, ``yade`` or ``none`` = no mill record), ``rpm``
+``engine`` (a registered engine of :mod:`gearvib.mill.engines`: ``embedded``,
+``yade`` …, or ``none`` = no mill record), ``rpm``
 [rpm], ``fs`` [Hz], ``duration`` [s] (recorded time of mill and gearbox),
 ``crack`` [-] (δ), ``noise`` [m/s²], ``eccentricity`` [m], ``channels``, and
 dotted keys into the parameter sections (``gearbox.mesh.stiffness_harmonics``,
@@ -54,6 +55,7 @@ import numpy as np
 from gearvib.chain import DEFAULT_CHANNELS, GearboxCase, MillCase, content_hash
 from gearvib.errors import ParameterError
 from gearvib.io import plain
+from gearvib.mill.engines import NO_MILL, engine_names
 
 #: case keys that are not parameter sections, with their defaults
 CASE_DEFAULTS: dict[str, Any] = {
@@ -71,7 +73,13 @@ CASE_DEFAULTS: dict[str, Any] = {
 }
 #: nested parameter sections a case may override
 SECTIONS = ("gearbox", "mill", "run")
-ENGINES = ("embedded", "yade", "none")
+
+
+def engine_choices() -> tuple[str, ...]:
+    """The values of a case's ``engine``: the registered engines and ``none`` (no mill)."""
+    return (*engine_names(), NO_MILL)
+
+
 TOP_KEYS = {"name", "description", "seeds", "base", "cross", "quick", "block"}
 BLOCK_KEYS = {"name", "table", "sweep", "grid", "random"}
 
@@ -250,8 +258,9 @@ def _build_case(where: _Where, values: dict[str, Any], seed: int,
         gearbox = apply_overrides(GearboxParams(), values.get("gearbox", {}), prefix="gearbox")
         scene = apply_overrides(MillScene(), values.get("mill", {}), prefix="mill")
         engine = flat["engine"]
-        if engine not in ENGINES:
-            raise ParameterError("engine", engine, "must be one of " + ", ".join(ENGINES))
+        if engine not in engine_choices():
+            raise ParameterError("engine", engine,
+                                 "must be one of " + ", ".join(engine_choices()))
         scene = dataclasses.replace(scene, operating=OperatingPoint(
             fill=flat["fill"], speed=flat["speed"], ball_diameter=flat["ball_diameter"]))
         run_over = dict(values.get("run", {}))
@@ -402,7 +411,7 @@ def parse_design(text: str, *, path: Path | None = None, quick: bool = False,
     checked: set[str] = set()
     for cid in order:
         c = cases[cid]
-        if c.mill.engine != "none" and c.op_id not in checked:
+        if c.mill.engine != NO_MILL and c.op_id not in checked:
             try:  # a DEM run too big for the machine is refused before any work
                 check_run_size(c.mill.scene, c.mill.run, force=False)
             except ParameterError as exc:

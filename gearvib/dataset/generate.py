@@ -37,6 +37,8 @@ from gearvib.dataset import store
 from gearvib.dataset.design import Case, Design
 from gearvib.errors import EngineError, ParameterError
 from gearvib.io import atomic_path, code_version, plain
+from gearvib.mill.engines import NO_MILL
+from gearvib.progress import Progress, fraction_progress
 
 #: retries of a task that raised (worker deaths are handled by the scheduler)
 RETRIES = 2
@@ -165,7 +167,7 @@ def _row_for_manifest(row: dict[str, Any]) -> dict[str, Any]:
 
 
 def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
-             workers: int = 1, progress: bool = True,
+             workers: int = 1, progress: Progress = True,
              log: Callable[[str], None] = lambda m: None) -> dict[str, Any]:
     """Generate ``design`` into the dataset folder ``out`` (resuming what is there).
 
@@ -180,8 +182,10 @@ def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
         LocalCluster of ``workers`` spawned processes on this machine.
     workers : int
         Worker processes of the LocalCluster (each gets cores // workers threads).
-    progress : bool
-        A progress bar over cases on stderr.
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress` over the cases: True (default) a bar
+        on stderr, None/False silent, a callable receiving the fraction of the
+        cases to run that is done.
     log : callable
         Receives one line per notable event.
 
@@ -193,8 +197,6 @@ def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
         ``mill_hit_rate`` (cases served by a shared or cached DEM record / cases
         with a mill), ``wall_s``, ``failures`` (case_id -> reason).
     """
-    from gearvib.progress import progress as bar_factory
-
     if not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 256:
         raise ParameterError("workers", workers, "must be an integer in [1, 256]")
     root = Path(out)
@@ -244,11 +246,13 @@ def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
         stats = {"mill_runs": 0, "mill_computed": 0, "mill_cache_hits": 0}
         failures: dict[str, str] = {}
         if todo:
-            _run_tasks(design, root, todo, rows, scheduler, workers, progress, stats,
-                       failures, bar_factory, log)
+            with fraction_progress(progress, desc=f"dataset {design.name}", total=len(todo),
+                                   unit="case", leave=True) as update:
+                _run_tasks(design, root, todo, rows, scheduler, workers, update, stats,
+                           failures, log)
         n_complete = sum(1 for r in rows.values() if r["status"] == "complete")
         n_failed = sum(1 for r in rows.values() if r["status"] == "failed")
-        with_mill = [c for c in todo if c.mill.engine != "none"]
+        with_mill = [c for c in todo if c.mill.engine != NO_MILL]
         served = len(with_mill) - stats["mill_computed"]
         return {
             "root": str(root), "name": design.name, "quick": design.quick,
@@ -281,8 +285,9 @@ def _client(scheduler: str | None, workers: int):
 
 
 def _run_tasks(design: Design, root: Path, todo: list[Case], rows: dict[str, dict[str, Any]],
-               scheduler: str | None, workers: int, progress: bool, stats: dict[str, int],
-               failures: dict[str, str], bar_factory: Any, log: Callable[[str], None]) -> None:
+               scheduler: str | None, workers: int, update: Callable[[float], None],
+               stats: dict[str, int], failures: dict[str, str],
+               log: Callable[[str], None]) -> None:
     from distributed import as_completed
 
     client, cluster = _client(scheduler, workers)
@@ -291,7 +296,7 @@ def _run_tasks(design: Design, root: Path, todo: list[Case], rows: dict[str, dic
             client.wait_for_workers(1, timeout=60)
         mill_futs: dict[str, Any] = {}
         for case in todo:
-            if case.mill.engine != "none" and case.op_id not in mill_futs:
+            if case.mill.engine != NO_MILL and case.op_id not in mill_futs:
                 mill_futs[case.op_id] = client.submit(
                     mill_task, case.op_id, case.mill, str(root), key=f"mill-{case.op_id}",
                     retries=RETRIES, pure=False)
@@ -301,10 +306,8 @@ def _run_tasks(design: Design, root: Path, todo: list[Case], rows: dict[str, dic
             mf = mill_futs.get(case.op_id)
             futs[client.submit(case_task, case, str(root), mf, design.quick,
                                key=f"case-{case.case_id}", retries=RETRIES, pure=False)] = case
-        bar = bar_factory(total=len(futs), desc=f"dataset {design.name}", unit="case",
-                          enabled=progress, leave=True)
         seen_mills: set[str] = set()
-        for fut in as_completed(list(futs)):
+        for n_done, fut in enumerate(as_completed(list(futs)), start=1):
             case = futs[fut]
             try:
                 row = fut.result()
@@ -322,8 +325,7 @@ def _run_tasks(design: Design, root: Path, todo: list[Case], rows: dict[str, dic
                 log(f"case {case.case_id} failed: {row['error']}")
             rows[case.case_id] = _row_for_manifest(row)
             store.write_manifest(root, [rows[c.case_id] for c in design.cases])
-            bar.update(1)
-        bar.close()
+            update(n_done / len(futs))
     finally:
         client.close()
         if cluster is not None:

@@ -84,24 +84,3 @@ def table(a: dict[str, float], b: dict[str, float], names: tuple[str, str] = ("e
         lines.append(f"{k:24s}{a[k]:14.5g}{b[k]:14.5g}{ratio:10.3f}")
     return "\n".join(lines)
 
-
-def disagreements(a: dict[str, float], b: dict[str, float]) -> list[str]:
-    """What differs beyond the tolerances between two ensembles (empty: they agree).
-
-    ``a`` is the embedded engine's seed mean, ``b`` Yade's (either order works
-    for the relative checks, which are taken relative to ``a``).
-    """
-    out = []
-    fa = np.array([a["force_x_mean [N]"], a["force_y_mean [N]"]])
-    fb = np.array([b["force_x_mean [N]"], b["force_y_mean [N]"]])
-    if not np.linalg.norm(fb - fa) <= REL * np.linalg.norm(fa):
-        out.append(f"mean drum force vector: |ΔF̄| = {np.linalg.norm(fb - fa):.4g} N > "
-                   f"{REL:g} |F̄| = {REL * np.linalg.norm(fa):.4g} N")
-    for k in COMPARED:
-        if not abs(b[k] - a[k]) <= REL * abs(a[k]):
-            out.append(f"{k}: {b[k]:.5g} against {a[k]:.5g} (ratio {b[k] / a[k]:.3f}, "
-                       f"tolerance {REL:g})")
-    d = b["com_angle [deg]"] - a["com_angle [deg]"]
-    if not abs(d) <= ANGLE:
-        out.append(f"com_angle: differs by {d:.3g} deg > {ANGLE:g} deg")
-    return out

@@ -1,26 +1,24 @@
 """Run a mill scene with a chosen engine: ``run_mill(scene, settings, engine=...)``.
 
-``engine="embedded"`` runs the numba engine of :mod:`gearvib.mill.engine_embedded`;
-``engine="yade"`` calls ``gearvib.mill.yade.run_yade(scene, settings, **kwargs)``
-(the Yade backend, imported only when asked for). Both return a
-:class:`~gearvib.mill.result.MillResult`.
+A thin call into the engine registry :mod:`gearvib.mill.engines` (``embedded``:
+the numba engine of :mod:`gearvib.mill.engine_embedded`; ``yade``:
+:func:`gearvib.mill.yade.run_yade`; any engine registered there). Every
+engine returns a :class:`~gearvib.mill.result.MillResult`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
-from gearvib.errors import check_choice
+from gearvib.mill.engines import get_engine
 from gearvib.mill.result import MillResult
 from gearvib.mill.scene import MillScene
 from gearvib.mill.settings import RunSettings
-
-ENGINES = ("embedded", "yade")
+from gearvib.progress import Progress
 
 
 def run_mill(scene: MillScene | None = None, settings: RunSettings | None = None,
-             engine: str = "embedded", progress: Callable[[float], None] | None = None,
+             engine: str = "embedded", progress: Progress = None,
              **kwargs: Any) -> MillResult:
     """Simulate ``scene`` under ``settings`` and return the recorded :class:`MillResult`.
 
@@ -30,28 +28,22 @@ def run_mill(scene: MillScene | None = None, settings: RunSettings | None = None
         The mill (default: ``MillScene()``, the paper's base case).
     settings : RunSettings, optional
         Phases, output rate [Hz], time step [s], seed, threads.
-    engine : {"embedded", "yade"}
-        Which DEM engine runs it.
-    progress : callable, optional
-        Called with the fraction of the run done (0..1) from time to time.
+    engine : str
+        A registered engine (:func:`gearvib.mill.engines.engine_names`:
+        ``embedded``, ``yade``, …).
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress`: None/False silent, True a bar on
+        stderr, a callable receiving the fraction done (0..1).
     **kwargs
-        Passed to the engine (embedded: see
-        :func:`gearvib.mill.engine_embedded.run_embedded`).
+        The engine's options (``get_engine(engine).options``; embedded: see
+        :func:`gearvib.mill.engine_embedded.run_embedded`, Yade:
+        :func:`gearvib.mill.yade.run_yade`).
 
     Raises
     ------
     gearvib.errors.ParameterError
-        Bad scene/settings, before any work.
+        Unknown engine or option, bad scene/settings, before any work.
     gearvib.errors.EngineError
         Numerical blow-up (NaN, a ball outside the drum) or engine failure.
     """
-    check_choice("engine", engine, ENGINES)
-    scene = MillScene() if scene is None else scene
-    settings = RunSettings() if settings is None else settings
-    if engine == "yade":
-        from gearvib.mill.yade import run_yade
-
-        return run_yade(scene, settings, progress=progress, **kwargs)
-    from gearvib.mill.engine_embedded import run_embedded
-
-    return run_embedded(scene, settings, progress=progress, **kwargs)
+    return get_engine(engine).run(scene, settings, progress=progress, **kwargs)

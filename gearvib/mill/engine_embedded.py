@@ -73,6 +73,7 @@ from gearvib.mill.contact import (
     normal_force,
     tangential_force,
 )
+from gearvib.mill.contact_model import SURFACE_ANGLE
 from gearvib.mill.geometry import closest_point_on_triangle
 from gearvib.mill.integrate import choose_time_step, leapfrog_parallel, leapfrog_serial
 from gearvib.mill.jit import serial_clone as _serial_clone
@@ -101,9 +102,6 @@ PARALLEL_MIN_BALLS = 2000
 #: ... and with numba's OpenMP threading layer (:mod:`gearvib.mill.jit`, the default
 #: here), whose regions start in microseconds: 2 threads gave 1.3x serial at 553 balls [-]
 PARALLEL_MIN_BALLS_OMP = 500
-#: contacts of one ball with liner facets whose normals differ by less than this
-#: angle belong to one smooth surface patch: only the deepest is kept [rad]
-SURFACE_ANGLE = math.radians(30.0)
 #: Verlet skin as a fraction of the ball diameter [-]
 SKIN_FRACTION = 0.1
 

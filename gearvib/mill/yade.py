@@ -41,7 +41,6 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -57,6 +56,7 @@ from gearvib.errors import EngineError, ParameterError, check_choice, check_int,
 from gearvib.mill.result import MillResult
 from gearvib.mill.scene import MillScene
 from gearvib.mill.settings import RunSettings
+from gearvib.progress import Progress, fraction_progress
 
 #: where Debian/Ubuntu put Yade's Python package (double precision build first)
 YADE_PY_GLOBS = (
@@ -323,11 +323,9 @@ def _time_step(scene: MillScene, settings: RunSettings) -> tuple[float, int]:
 
 
 def _patch_angle() -> float:
-    """The embedded engine's one-contact-per-surface-patch angle [rad] (30° by default)."""
-    try:
-        from gearvib.mill.engine_embedded import SURFACE_ANGLE
-    except ImportError:  # pragma: no cover - the embedded engine is part of gearvib
-        return math.radians(30.0)
+    """The one-contact-per-surface-patch angle both engines use [rad] (30°)."""
+    from gearvib.mill.contact_model import SURFACE_ANGLE
+
     return float(SURFACE_ANGLE)
 
 
@@ -398,30 +396,9 @@ def script_source() -> str:
     return Path(__file__).with_name(SCRIPT_NAME).read_text()
 
 
-def _progress_sink(progress: Callable[[float], None] | bool | None):
-    """(update(fraction), close()) for a callable, a tqdm bar (True/None) or nothing."""
-    if callable(progress):
-        return progress, lambda: None
-    if progress is False:
-        return (lambda f: None), lambda: None
-    from tqdm import tqdm
-
-    bar = tqdm(total=1000, desc="yade", unit="‰", file=sys.stderr,
-               disable=None if progress is None else False, leave=False)
-    state = {"n": 0}
-
-    def update(f: float) -> None:
-        n = int(1000 * min(max(f, 0.0), 1.0))
-        if n > state["n"]:
-            bar.update(n - state["n"])
-            state["n"] = n
-
-    return update, bar.close
-
-
 def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threads: int = 1,
                  timeout: float | None = None, workdir: str | os.PathLike[str] | None = None,
-                 launcher: str = "python", progress: Callable[[float], None] | bool | None = False,
+                 launcher: str = "python", progress: Progress = False,
                  log_path: str | os.PathLike[str] | None = None, keep_workdir: bool = False,
                  ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Run the driver script on explicit inputs; return (its output arrays, run info).
@@ -442,9 +419,10 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
     own_dir = workdir is None
     wd = Path(tempfile.mkdtemp(prefix="gearvib-yade-")) if own_dir else Path(workdir)
     try:
-        return _run_in(wd, inst, arrays, params, threads=threads, timeout=timeout,
-                       launcher=launcher, progress=progress, log_path=log_path,
-                       keep=(not own_dir) or keep_workdir)
+        with fraction_progress(progress, desc="yade") as update:
+            return _run_in(wd, inst, arrays, params, threads=threads, timeout=timeout,
+                           launcher=launcher, update=update, log_path=log_path,
+                           keep=(not own_dir) or keep_workdir)
     finally:
         # a folder of our own never outlives the call: not after success, failure,
         # a timeout, a killed Yade or an interrupt (unless keep_workdir asks for it)
@@ -454,10 +432,11 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
 
 def _run_in(wd: Path, inst: YadeInstallation, arrays: dict[str, np.ndarray],
             params: dict[str, Any], *, threads: int, timeout: float | None, launcher: str,
-            progress: Callable[[float], None] | bool | None,
+            update: Callable[[float], None],
             log_path: str | os.PathLike[str] | None, keep: bool,
             ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    """The body of :func:`run_yade_raw` inside the work folder ``wd``."""
+    """The body of :func:`run_yade_raw` inside the work folder ``wd``
+    (``update(fraction)`` hears the progress lines of the script)."""
     wd.mkdir(parents=True, exist_ok=True)
     script = wd / SCRIPT_NAME
     script.write_text(script_source())
@@ -469,7 +448,6 @@ def _run_in(wd: Path, inst: YadeInstallation, arrays: dict[str, np.ndarray],
     if out_path.exists():
         out_path.unlink()
     cmd = inst.command(launcher, threads, script, [in_path.name, par_path.name, out_path.name])
-    update, close = _progress_sink(progress)
     tail: deque[str] = deque(maxlen=40)
     t0 = time.perf_counter()
     timed_out = False
@@ -482,7 +460,6 @@ def _run_in(wd: Path, inst: YadeInstallation, arrays: dict[str, np.ndarray],
                                     stdin=subprocess.DEVNULL, text=True, bufsize=1,
                                     start_new_session=True)
         except OSError as exc:
-            close()
             raise EngineError(f"could not start Yade ({' '.join(cmd)}): {exc}; "
                               + INSTALL_HINT) from None
 
@@ -510,10 +487,8 @@ def _run_in(wd: Path, inst: YadeInstallation, arrays: dict[str, np.ndarray],
         except BaseException:
             _kill(proc)
             proc.wait()
-            close()
             raise
         reader.join(timeout=10)
-    close()
     wall = time.perf_counter() - t0
     if log_path is not None:
         from gearvib.io import atomic_path
@@ -555,7 +530,7 @@ def _kill(proc: subprocess.Popen) -> None:
 
 
 def run_yade(scene: MillScene | None = None, settings: RunSettings | None = None, *,
-             progress: Callable[[float], None] | bool | None = None,
+             progress: Progress = None,
              threads: int | None = None, timeout: float | None = None,
              workdir: str | os.PathLike[str] | None = None, launcher: str = "python",
              log_path: str | os.PathLike[str] | None = None, keep_workdir: bool = False,
@@ -568,8 +543,8 @@ def run_yade(scene: MillScene | None = None, settings: RunSettings | None = None
     scene, settings
         As for :func:`gearvib.mill.engine.run_mill` (defaults: the paper's base case).
     progress
-        A callable taking the fraction done (0..1), ``None`` (a tqdm bar on
-        stderr when it is a terminal) or ``False`` (silent).
+        :data:`gearvib.progress.Progress`: None/False silent, True a tqdm bar
+        on stderr, a callable receiving the fraction done (0..1).
     threads
         OpenMP threads of Yade (default ``settings.threads``). 0 (automatic)
         means **one** thread: only ``threads=1`` runs are bitwise repeatable,

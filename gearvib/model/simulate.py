@@ -30,6 +30,7 @@ from gearvib.model.mesh import mesh_frequency
 from gearvib.model.newmark import NewmarkResult, newmark
 from gearvib.model.params import GearboxParams
 from gearvib.model.response import GearboxResponse
+from gearvib.progress import Progress, fraction_progress
 
 #: largest number of output samples of one run (memory: 2 x 24 DOF x 8 B each)
 MAX_SAMPLES = 5_000_000
@@ -344,7 +345,7 @@ def simulate(
     mill_forces: MillForces | None = None,
     noise_std: float = 0.0,
     seed: int = 0,
-    progress: bool = False,
+    progress: Progress = False,
     crack_depth: float | None = None,
     mesh_stiffness: Any = None,
     force: bool = False,
@@ -378,8 +379,10 @@ def simulate(
         acceleration channel [m/s² or rad/s²].
     seed : int
         Seed of the noise generator.
-    progress : bool
-        Show a progress bar on stderr.
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress`: True a bar on stderr, None/False
+        (default) silent, a callable receiving the fraction of the solver
+        steps done.
     crack_depth : float, optional
         Root-crack depth q [m] instead of ``crack`` (geometric model; for the
         Eqs. 9-10 models the δ it causes).
@@ -400,25 +403,10 @@ def simulate(
                    mesh_stiffness=mesh_stiffness, force=force)
     model, sub, n_settle, n_out = prob.model, prob.substeps, prob.n_settle, prob.n_out
     nsteps = prob.loads.shape[0]
-    bar = None
-    callback = None
-    if progress:
-        import sys
-
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=nsteps, desc="gearbox", unit="step", file=sys.stderr, leave=False)
-        state = {"done": 0}
-
-        def callback(done: int) -> None:
-            bar.update(done - state["done"])
-            state["done"] = done
-
-    start = _time.perf_counter()
-    res = solve(prob, callback=callback)
-    wall = _time.perf_counter() - start
-    if bar is not None:
-        bar.close()
+    with fraction_progress(progress, desc="gearbox", total=nsteps, unit="step") as update:
+        start = _time.perf_counter()
+        res = solve(prob, callback=(lambda done: update(done / nsteps)) if progress else None)
+        wall = _time.perf_counter() - start
     disp = res.displacement[n_settle:]
     acc = res.acceleration[n_settle:]
     if not (np.all(np.isfinite(acc[-1])) and np.all(np.isfinite(disp[-1]))):

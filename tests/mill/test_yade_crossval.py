@@ -16,12 +16,13 @@ N over seeds 0-5; Yade 2722-3155 N). One pair of runs can therefore miss
 a sampling error of about 2-3 %, so the 10 % tolerance tests the engines,
 not the luck of one packing. The figures compared are the seed means.
 
-Skipped (with the reason) only where Yade cannot be found.
+Skipped (with the reason) only where Yade cannot be found; where it is
+missing, ``tests/mill/test_yade_reference.py`` runs the same comparison
+against Yade's stored numbers.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -29,16 +30,16 @@ import os
 import numpy as np
 import pytest
 
-from gearvib.mill import Drum, Material, MillScene, RunSettings, run_mill
+from gearvib.mill import Material, MillScene, run_mill
+from gearvib.mill import crossval as cv
 from gearvib.mill import yade as gy
 
 pytestmark = pytest.mark.yade
 
-SCENE = MillScene(drum=Drum(length=0.2))
-SEEDS = (0, 1, 2, 3)
-SETTINGS = RunSettings(duration=1.0, settle_time=0.3, warmup=1.0, seed=0, threads=1)
-REL = 0.10  # relative tolerance of the force statistics, power and CAF
-ANGLE = 5.0  # [deg] tolerance of the centre-of-mass angle
+# the case (scene, seeds, settings, tolerances, figures) is shared with the stored-reference
+# test (tests/mill/test_yade_reference.py) and tools/yade_reference.py
+SCENE, SEEDS, SETTINGS, REL, ANGLE = cv.SCENE, cv.SEEDS, cv.SETTINGS, cv.REL, cv.ANGLE
+figures, table, ensemble = cv.figures, cv.table, cv.ensemble
 
 
 def need_yade() -> None:
@@ -51,43 +52,12 @@ def need_yade() -> None:
         pytest.skip(reason)
 
 
-def figures(res) -> dict[str, float]:
-    s = res.summary()
-    f = res.force
-    return {
-        "n_balls": float(res.n_balls),
-        "force_x_mean [N]": float(f[:, 0].mean()),
-        "force_y_mean [N]": float(f[:, 1].mean()),
-        "force_x_std [N]": s["force_x_std"],
-        "force_y_std [N]": s["force_y_std"],
-        "power [W]": s["power"],
-        "caf [N]": s["caf"],
-        "com_angle [deg]": s["com_angle"],
-        "drop_height [m]": s["drop_height"],
-        "contacts [-]": float(np.mean(res.contact_count)),
-        "particle_steps_per_s": s["particle_steps_per_s"],
-    }
-
-
-def table(a: dict[str, float], b: dict[str, float]) -> str:
-    lines = [f"{'':24s}{'embedded':>14s}{'yade':>14s}{'yade/emb':>10s}"]
-    for k in a:
-        ratio = b[k] / a[k] if a[k] else float("nan")
-        lines.append(f"{k:24s}{a[k]:14.5g}{b[k]:14.5g}{ratio:10.3f}")
-    return "\n".join(lines)
-
-
-def ensemble(rows: list[dict[str, float]]) -> dict[str, float]:
-    """Mean of each figure over the seeds."""
-    return {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
-
-
 @pytest.fixture(scope="module")
 def both():
     need_yade()
     runs, rows_a, rows_b, text = [], [], [], []
     for seed in SEEDS:
-        settings = dataclasses.replace(SETTINGS, seed=seed)
+        settings = cv.settings_for(seed)
         emb = run_mill(SCENE, settings, engine="embedded")
         yad = run_mill(SCENE, settings, engine="yade", progress=False)
         runs.append((emb, yad))

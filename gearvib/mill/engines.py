@@ -1,0 +1,252 @@
+"""The one registry of DEM engines: every engine is one object with one entry point.
+
+An engine is any object with
+
+* ``description`` — one line (shown by ``gearvib mill --help``);
+* ``options`` — a mapping ``keyword -> one-line description`` of the keyword
+  options its ``run`` accepts beyond ``progress`` (``timeout``,
+  ``log_path``, ``threads`` …); nothing else is passed to it;
+* ``log_suffix`` (optional, default ``None``) — the suffix of the log file it
+  writes when given ``log_path`` (``gearvib mill`` puts it next to the
+  forces file: ``forces.yade.log``); ``None``: it writes no log;
+* ``run(scene, settings, *, progress=None, **options) -> MillResult`` —
+  ``progress`` as everywhere in gearvib (:data:`gearvib.progress.Progress`:
+  None/False silent, True a bar on stderr, a callable receiving the fraction
+  done).
+
+The command line (``--engine`` choices and help), the dataset design, the
+report settings and the chain read this registry — :func:`engine_names` and
+:func:`get_engine` — and never compare engine names. Adding an engine is one
+module and one line::
+
+    register_engine("toy", "toy_engine:ToyEngine")   # module:attribute, imported lazily
+
+(an attribute that is a class is instantiated without arguments). The
+built-in engines: ``embedded`` (:func:`gearvib.mill.engine_embedded.run_embedded`,
+numba, in this process) and ``yade`` (:func:`gearvib.mill.yade.run_yade`,
+Debian's Yade as a subprocess); both modules are imported only when an engine
+runs. ``"none"`` is not an engine: a dataset design uses it for "no mill
+record" (:mod:`gearvib.dataset.design`), so it cannot be registered.
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from gearvib.errors import ParameterError, check_choice
+from gearvib.mill.result import MillResult
+from gearvib.mill.scene import MillScene
+from gearvib.mill.settings import RunSettings
+from gearvib.progress import Progress, check_progress, fraction_progress
+
+#: the engine value of a case without a mill record (the gearbox under a constant
+#: torque): a design-level choice of :mod:`gearvib.dataset.design`, not an engine
+NO_MILL = "none"
+#: names that cannot be registered
+RESERVED = (NO_MILL,)
+_NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
+
+
+@dataclass(frozen=True)
+class Engine:
+    """A registered engine: its name, what it declares, and the object that runs.
+
+    Attributes
+    ----------
+    name : str
+        The registry name (``--engine`` value, ``MillResult.engine``).
+    description : str
+        One line.
+    options : Mapping[str, str]
+        Keyword options of ``run`` beyond ``progress`` -> one-line description.
+    log_suffix : str or None
+        Suffix of the log written when ``log_path`` is given (None: no log).
+    impl : object
+        The engine object (``impl.run(scene, settings, progress=..., **options)``).
+    """
+
+    name: str
+    description: str
+    options: Mapping[str, str] = field(default_factory=dict)
+    log_suffix: str | None = None
+    impl: Any = None
+
+    def accepts(self, option: str) -> bool:
+        """Whether ``run`` takes the keyword ``option``."""
+        return option in self.options
+
+    def run(self, scene: MillScene | None = None, settings: RunSettings | None = None, *,
+            progress: Progress = None, **options: Any) -> MillResult:
+        """Run ``scene`` under ``settings`` (defaults: the paper's base case) with this engine.
+
+        Raises
+        ------
+        gearvib.errors.ParameterError
+            An option this engine does not declare, a bad ``progress``, bad
+            scene or settings — before any work.
+        gearvib.errors.EngineError
+            Numerical blow-up or engine failure.
+        """
+        for k in options:
+            if k not in self.options:
+                raise ParameterError(k, repr(options[k]), f"is not an option of the "
+                                     f"{self.name!r} engine (its options: "
+                                     f"{', '.join(self.options) or 'none'})")
+        check_progress(progress)
+        scene = MillScene() if scene is None else scene
+        settings = RunSettings() if settings is None else settings
+        if not isinstance(scene, MillScene):
+            raise ParameterError("scene", type(scene).__name__, "must be a MillScene")
+        if not isinstance(settings, RunSettings):
+            raise ParameterError("settings", type(settings).__name__, "must be a RunSettings")
+        return self.impl.run(scene, settings, progress=progress, **options)
+
+
+# ---------------------------------------------------------------------------
+# the built-in engines (light objects: the engine modules load when one runs)
+# ---------------------------------------------------------------------------
+class EmbeddedEngine:
+    """The numba engine of :mod:`gearvib.mill.engine_embedded`, in this process."""
+
+    description = "numba DEM in this process (bitwise the same result at any thread count)"
+    options = MappingProxyType({
+        "threads": "worker threads, overrides settings.threads (0 = all cores) [-]",
+        "positions": "start positions (N, 3) [m] instead of the seeded packing",
+        "parallel": "force the parallel (True) or serial (False) kernels",
+    })
+    log_suffix = None
+
+    def run(self, scene: MillScene, settings: RunSettings, *, progress: Progress = None,
+            **options: Any) -> MillResult:
+        """:func:`gearvib.mill.engine_embedded.run_embedded` with a :data:`Progress`."""
+        from gearvib.mill.engine_embedded import run_embedded
+
+        with fraction_progress(progress, desc="mill") as update:
+            return run_embedded(scene, settings, progress=update if progress else None,
+                                **options)
+
+
+class YadeEngine:
+    """Debian's Yade as a subprocess (:func:`gearvib.mill.yade.run_yade`)."""
+
+    description = "Yade (external program, subprocess; docs/yade.md)"
+    options = MappingProxyType({
+        "threads": "OpenMP threads of Yade (0 = one thread, the only repeatable run) [-]",
+        "timeout": "wall-clock limit of the Yade process [s]",
+        "log_path": "where to copy Yade's log (stdout + stderr)",
+        "workdir": "run directory (kept)",
+        "launcher": "'python' (Debian's python3) or 'yade' (yade -n -x -jN)",
+        "keep_workdir": "keep the temporary run directory",
+        "probe_rate": "rate of the contact probe [Hz]",
+        "dt": "time step override [s]",
+        "dedupe_rate": "rate of the one-contact-per-surface-patch pass [Hz]",
+    })
+    log_suffix = ".yade.log"
+
+    def run(self, scene: MillScene, settings: RunSettings, *, progress: Progress = None,
+            **options: Any) -> MillResult:
+        """:func:`gearvib.mill.yade.run_yade`."""
+        from gearvib.mill.yade import run_yade
+
+        return run_yade(scene, settings, progress=progress, **options)
+
+
+# ---------------------------------------------------------------------------
+# the registry
+# ---------------------------------------------------------------------------
+#: name -> engine object, or "module:attribute" not imported yet
+_REGISTRY: dict[str, Any] = {}
+
+
+def register_engine(name: str, engine: Any, *, replace: bool = False) -> None:
+    """Add an engine to the registry under ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Lower-case name (letters, digits, ``_``, ``-``), not ``none``.
+    engine : object or str
+        The engine object (see the module docstring), or ``"module:attribute"``
+        imported when the engine is first looked up (a class there is
+        instantiated without arguments).
+    replace : bool
+        Allow replacing an engine of the same name.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        A bad or reserved name, a name taken (without ``replace``), or a target
+        string not of the form ``module:attribute``.
+
+    Examples
+    --------
+    >>> "embedded" in engine_names()
+    True
+    """
+    if not isinstance(name, str) or not _NAME.match(name) or name in RESERVED:
+        raise ParameterError("engine", repr(name), "must be a lower-case name (letters, "
+                             "digits, _ or -) other than " + ", ".join(RESERVED))
+    if name in _REGISTRY and not replace:
+        raise ParameterError("engine", name, "is registered already (replace=True to "
+                             "replace it)")
+    if isinstance(engine, str) and engine.count(":") != 1:
+        raise ParameterError("engine", engine, "must be an object or 'module:attribute'")
+    _REGISTRY[name] = engine
+
+
+def unregister_engine(name: str) -> None:
+    """Remove ``name`` from the registry (the built-ins too; tests use it to clean up)."""
+    check_choice("engine", name, engine_names())
+    del _REGISTRY[name]
+
+
+def engine_names() -> tuple[str, ...]:
+    """The registered engine names, in registration order (imports nothing)."""
+    return tuple(_REGISTRY)
+
+
+def _load(name: str, target: Any) -> Any:
+    if isinstance(target, str):
+        mod_name, attr = target.split(":")
+        try:
+            obj = getattr(importlib.import_module(mod_name), attr)
+        except (ImportError, AttributeError) as exc:
+            raise ParameterError("engine", name, f"could not be loaded from {target!r} "
+                                 f"({type(exc).__name__}: {exc})") from None
+        target = obj() if isinstance(obj, type) else obj
+    if not callable(getattr(target, "run", None)):
+        raise ParameterError("engine", name, "must have a run(scene, settings, *, "
+                             "progress=None, **options) method")
+    return target
+
+
+def get_engine(name: str) -> Engine:
+    """The registered engine ``name`` (its module-level object loaded if needed).
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        ``name`` not registered (the message lists the choices), or its target
+        cannot be loaded.
+    """
+    check_choice("engine", name, engine_names())
+    impl = _load(name, _REGISTRY[name])
+    _REGISTRY[name] = impl
+    desc = str(getattr(impl, "description", "") or "").strip().splitlines()
+    return Engine(name=name, description=desc[0] if desc else "",
+                  options=MappingProxyType(dict(getattr(impl, "options", {}) or {})),
+                  log_suffix=getattr(impl, "log_suffix", None), impl=impl)
+
+
+def engines() -> dict[str, Engine]:
+    """Every registered engine, name -> :class:`Engine` (loads them all)."""
+    return {n: get_engine(n) for n in engine_names()}
+
+
+register_engine("embedded", EmbeddedEngine())
+register_engine("yade", YadeEngine())
