@@ -271,7 +271,7 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
 
     engine = get_engine(case.engine)
     run = case.run if threads is None else dataclasses.replace(case.run, threads=threads)
-    extra = {"log_path": Path(log_path)} if (log_path and engine.log_suffix) else {}
+    extra = {"log_path": Path(log_path)} if (log_path and engine.accepts("log_path")) else {}
     result = engine.run(case.scene, run, progress=progress, **extra)
     forces = result.to_forces()
     summary = plain(result.summary(), nan_to_none=True)

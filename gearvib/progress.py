@@ -55,6 +55,11 @@ def check_progress(value: Any, name: str = "progress") -> Progress:
     ------
     gearvib.errors.ParameterError
         Anything else (e.g. a number), before any work.
+
+    Examples
+    --------
+    >>> check_progress(True), check_progress(None)
+    (True, None)
     """
     if value is None or isinstance(value, bool) or callable(value):
         return value

@@ -105,10 +105,6 @@ def info(msg: str, quiet: bool = False) -> None:
         print(msg, file=sys.stderr)
 
 
-# the one progress helper lives outside the CLI (gearvib.progress); re-exported here
-from gearvib.progress import progress  # noqa: E402, F401
-
-
 def add_gear_geometry(p: argparse.ArgumentParser, mesh_model_flag: str = "--mesh-model") -> None:
     """Flags of the tooth geometry, the mesh-stiffness and crack models (docs/model.md).
 

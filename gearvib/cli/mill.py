@@ -43,8 +43,11 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_fs(p, 10000.0, "output rate of the drum forces")
     p.add_argument("--dt", type=float, default=None, metavar="S",
                    help="time step [s] (default: safety x critical step, Eq. 17)")
+    from gearvib.mill.engines import engines
+
+    takes = ", ".join(n for n, e in engines().items() if e.accepts("timeout")) or "none"
     p.add_argument("--timeout", type=float, default=None, metavar="S",
-                   help="with an engine that takes a timeout (yade): stop it after S "
+                   help=f"with an engine that takes a timeout ({takes}): stop it after S "
                         "wall-clock seconds [s]")
     p.add_argument("--threads", type=int, default=0, metavar="N",
                    help="threads: embedded engine 0 = all cores (parallel kernels from 500 "

@@ -17,7 +17,10 @@ material, operating point), :mod:`~gearvib.mill.settings` (run settings),
 (cell list), :mod:`~gearvib.mill.integrate` (Eqs. 16-17),
 :mod:`~gearvib.mill.engine_embedded` (the numba engine),
 :mod:`~gearvib.mill.result` (outputs), :mod:`~gearvib.mill.power` (mill-power
-correlation), :mod:`~gearvib.mill.engine` (dispatch).
+correlation), :mod:`~gearvib.mill.engines` (the one registry of engines),
+:mod:`~gearvib.mill.engine` (``run_mill``, a thin call into it),
+:mod:`~gearvib.mill.contact_model` (constants both engines share),
+:mod:`~gearvib.mill.crossval` (the embedded-vs-Yade cross-validation case).
 """
 
 from gearvib.mill.engine import run_mill

@@ -41,7 +41,13 @@ COMPARED = ("force_x_std [N]", "force_y_std [N]", "power [W]", "caf [N]")
 
 
 def settings_for(seed: int) -> RunSettings:
-    """:data:`SETTINGS` with the packing seed ``seed`` [-]."""
+    """:data:`SETTINGS` with the packing seed ``seed`` [-].
+
+    Examples
+    --------
+    >>> settings_for(2).seed, settings_for(2).duration
+    (2, 1.0)
+    """
     return dataclasses.replace(SETTINGS, seed=int(seed))
 
 
@@ -71,13 +77,26 @@ def figures(res: Any) -> dict[str, float]:
 
 
 def ensemble(rows: list[dict[str, float]]) -> dict[str, float]:
-    """Mean of each figure over the seeds (same keys and units as :func:`figures`)."""
+    """Mean of each figure over the seeds (same keys and units as :func:`figures`).
+
+    Examples
+    --------
+    >>> ensemble([{"caf [N]": 2600.0}, {"caf [N]": 2700.0}])
+    {'caf [N]': 2650.0}
+    """
     return {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
 
 
 def table(a: dict[str, float], b: dict[str, float], names: tuple[str, str] = ("embedded", "yade"),
           ) -> str:
-    """Both engines' figures side by side, with their ratio (for failure messages)."""
+    """Both engines' figures side by side, with their ratio (for failure messages).
+
+    Examples
+    --------
+    >>> print(table({"caf [N]": 2600.0}, {"caf [N]": 2704.0}))  # doctest: +NORMALIZE_WHITESPACE
+    embedded yade ratio
+    caf [N] 2600 2704 1.040
+    """
     lines = [f"{'':24s}{names[0]:>14s}{names[1]:>14s}{'ratio':>10s}"]
     for k in a:
         ratio = b[k] / a[k] if a[k] else float("nan")

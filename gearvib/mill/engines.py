@@ -77,7 +77,13 @@ class Engine:
     impl: Any = None
 
     def accepts(self, option: str) -> bool:
-        """Whether ``run`` takes the keyword ``option``."""
+        """Whether ``run`` takes the keyword ``option``.
+
+        Examples
+        --------
+        >>> get_engine("yade").accepts("timeout"), get_engine("embedded").accepts("timeout")
+        (True, False)
+        """
         return option in self.options
 
     def run(self, scene: MillScene | None = None, settings: RunSettings | None = None, *,
@@ -200,13 +206,26 @@ def register_engine(name: str, engine: Any, *, replace: bool = False) -> None:
 
 
 def unregister_engine(name: str) -> None:
-    """Remove ``name`` from the registry (the built-ins too; tests use it to clean up)."""
+    """Remove ``name`` from the registry (the built-ins too; tests use it to clean up).
+
+    Examples
+    --------
+    >>> register_engine("again", EmbeddedEngine())
+    >>> unregister_engine("again"); "again" in engine_names()
+    False
+    """
     check_choice("engine", name, engine_names())
     del _REGISTRY[name]
 
 
 def engine_names() -> tuple[str, ...]:
-    """The registered engine names, in registration order (imports nothing)."""
+    """The registered engine names, in registration order (imports nothing).
+
+    Examples
+    --------
+    >>> engine_names()[:2]
+    ('embedded', 'yade')
+    """
     return tuple(_REGISTRY)
 
 
@@ -233,6 +252,12 @@ def get_engine(name: str) -> Engine:
     gearvib.errors.ParameterError
         ``name`` not registered (the message lists the choices), or its target
         cannot be loaded.
+
+    Examples
+    --------
+    >>> e = get_engine("yade")
+    >>> e.log_suffix, "timeout" in e.options
+    ('.yade.log', True)
     """
     check_choice("engine", name, engine_names())
     impl = _load(name, _REGISTRY[name])
@@ -244,7 +269,13 @@ def get_engine(name: str) -> Engine:
 
 
 def engines() -> dict[str, Engine]:
-    """Every registered engine, name -> :class:`Engine` (loads them all)."""
+    """Every registered engine, name -> :class:`Engine` (loads them all).
+
+    Examples
+    --------
+    >>> engines()["embedded"].description.startswith("numba")
+    True
+    """
     return {n: get_engine(n) for n in engine_names()}
 
 
