@@ -206,9 +206,16 @@ def _attribute_docs(cls: type) -> dict[str, str]:
 def field_units(obj: Any, prefix: str = "") -> dict[str, str]:
     """``dotted.key -> unit`` of every field of dataclass ``obj`` (recursively).
 
-    The unit is the first ``[...]`` of the field's description in its class's
-    numpydoc ``Attributes`` section (the standard: every docstring names its
-    unit); text choices are ``"choice"``, integers without a unit ``"count"``.
+    The unit is the field's ``metadata["unit"]`` (:func:`gearvib.fields.param`,
+    the one statement of it); text choices are ``"choice"``. A field declared
+    without metadata falls back to the first ``[...]`` of its description in
+    its class's numpydoc ``Attributes`` section, integers to ``"count"``.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import BearingParams
+    >>> field_units(BearingParams(), "gearbox.bearing")
+    {'gearbox.bearing.stiffness': 'N/m', 'gearbox.bearing.damping': 'N·s/m'}
     """
     units: dict[str, str] = {}
     docs = _attribute_docs(type(obj))
@@ -219,7 +226,11 @@ def field_units(obj: Any, prefix: str = "") -> dict[str, str]:
             units.update(field_units(value, key))
             continue
         m = re.search(r"\[([^\]]+)\]", docs.get(f.name, ""))
-        if m:
+        if f.metadata.get("choices") is not None:
+            units[key] = "choice"
+        elif f.metadata.get("unit") is not None:
+            units[key] = f.metadata["unit"]
+        elif m:
             units[key] = m.group(1)
         elif isinstance(value, str) or value is None and "str" in str(f.type):
             units[key] = "choice"
@@ -230,6 +241,33 @@ def field_units(obj: Any, prefix: str = "") -> dict[str, str]:
         else:
             units[key] = "-"
     return units
+
+
+def field_ranges(obj: Any, prefix: str = "") -> dict[str, str]:
+    """``dotted.key -> valid values`` of every :func:`gearvib.fields.param` field (recursively).
+
+    The text is :func:`gearvib.fields.range_text` of the field's metadata
+    (``"(0, 100]"``, ``"one of 'a', 'b'"``); fields without a range are left out.
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import OperatingPoint
+    >>> field_ranges(OperatingPoint(), "mill.operating")["mill.operating.fill"]
+    '(0, 0.5]'
+    """
+    from gearvib.fields import range_text
+
+    out: dict[str, str] = {}
+    for f in dataclasses.fields(obj):
+        key = f"{prefix}.{f.name}" if prefix else f.name
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value) and not isinstance(value, type):
+            out.update(field_ranges(value, key))
+            continue
+        text = range_text(f)
+        if text:
+            out[key] = text
+    return out
 
 
 def to_toml(config: Mapping[str, Any], units: Mapping[str, str] | None = None,

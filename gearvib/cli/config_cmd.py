@@ -13,7 +13,7 @@ COMMAND = "config"
 HELP = "print the complete default parameter set as TOML ('gearvib config show')"
 DESCRIPTION = """\
 Print every parameter of every part (gearbox, mill) as TOML, each with its
-unit in a trailing comment. Any subset of it goes back into every command
+unit and valid range (or names) in a trailing comment. Any subset of it goes back into every command
 with --config FILE; with --config here the file's values are shown merged
 into the defaults. The run settings (speed, duration, crack, warm-up, ...)
 are flags of each command, not config keys: they close the listing as
@@ -43,9 +43,7 @@ def run(args: argparse.Namespace) -> int:
             continue
         sections[name] = config.to_dict(obj)
         units.update(config.field_units(obj, name))
-        notes = getattr(type(obj), "config_comments", None)
-        if notes is not None:
-            comments.update({f"{name}.{k}": v for k, v in notes().items()})
+        comments.update(config.field_ranges(obj, name))  # from the fields' metadata
     sys.stdout.write(config.to_toml(sections, units, comments))
     sys.stdout.write(run_settings_text())
     return 0

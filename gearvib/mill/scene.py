@@ -22,10 +22,12 @@ critical speed C_s (Eq. 1), ``fill`` a fraction of the drum volume.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
-from gearvib.errors import ParameterError, check_choice, check_int, check_range
+from gearvib.errors import ParameterError, check_range
+from gearvib.fields import documented, param, validate
 
 #: Bulk packing fraction of a settled ball charge (solid volume / bulk volume).
 #: 0.6 = bed porosity 0.4, the value used for ball charges in the mill-power
@@ -35,25 +37,27 @@ BULK_PACKING_FRACTION = 0.6
 LINER_KINDS = ("smooth", "lifters", "mesh")
 
 
+@documented
 @dataclass(frozen=True)
 class Drum:
     """Drum geometry (paper Table 5).
 
-    Attributes
-    ----------
-    diameter : float
-        Inner diameter D of the shell (at the shell surface, lifters not
-        counted) [m].
-    length : float
-        Inner width L between the two end walls [m].
+    Examples
+    --------
+    >>> d = Drum()
+    >>> round(d.volume, 4)   # pi D^2 L / 4 of the paper's 0.8 m x 0.4 m drum [m^3]
+    0.2011
     """
 
-    diameter: float = 0.80
-    length: float = 0.40
+    diameter: float = param(0.80, unit="m", gt=0.0,
+                            doc="Inner diameter D of the shell (at the shell surface, lifters "
+                                "not counted).")
+    length: float = param(0.40, unit="m", gt=0.0, doc="Inner width L between the two end walls.")
+
+    _name: ClassVar[str] = "drum"
 
     def __post_init__(self) -> None:
-        check_range("drum.diameter", self.diameter, 0.0, None, low_inclusive=False, unit="m")
-        check_range("drum.length", self.length, 0.0, None, low_inclusive=False, unit="m")
+        validate(self)
 
     @property
     def radius(self) -> float:
@@ -66,58 +70,58 @@ class Drum:
         return math.pi * self.diameter**2 * self.length / 4.0
 
 
+@documented
 @dataclass(frozen=True)
 class Liner:
     """The shell liner: a triangle mesh (built-in generator or imported file).
 
-    Attributes
-    ----------
-    kind : str
-        ``"lifters"`` (default: cylinder with ``n_lifters`` lifter bars),
-        ``"smooth"`` (plain faceted cylinder) or ``"mesh"`` (``mesh_file``).
-        The default bars — 24 trapezoids 25 mm high, 25 mm wide on top, faces
-        at 60° — are chosen so that the charge's power draw follows Morrell's
-        C-model from 0.3 to 0.9 C_s and the charge centrifuges above C_s
-        (docs/mill.md §2 and §9); ``Liner(n_lifters=8, lifter_face_angle=0)``
-        is the earlier liner of 8 rectangular bars, whose drop heights at
-        0.6 C_s are closer to the paper's.
-    n_lifters : int
-        Number of lifter bars, evenly spaced, running the full drum length [-].
-    lifter_height : float
-        Radial height of a bar above the shell [m].
-    lifter_width : float
-        Width of the top of a bar (tangential) [m].
-    lifter_face_angle : float
-        Angle of each face of a bar from the radial direction [deg]: 0 gives a
-        rectangular bar, larger angles a trapezoid whose faces run at that
-        angle from the top edges down to the shell; in [0, 75].
-    n_segments : int
-        Number of straight segments approximating the full circle of the shell
-        cross-section [-].
-    mesh_file : str
-        STL / Gmsh / any meshio-readable surface mesh for ``kind="mesh"``:
-        coordinates in metres, drum axis on the z axis, liner spanning
-        ``0 <= z <= L``; it must be closed around the drum (every edge shared
-        by exactly two triangles, except edges lying in the end planes).
+    Examples
+    --------
+    >>> Liner().n_lifters, Liner().lifter_height   # default bars, docs/mill.md §2 [-], [m]
+    (24, 0.025)
+    >>> Liner(lifter_face_angle=80.0)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid liner.lifter_face_angle = 80.0: must be a finite number
+    in [0, 75] deg
     """
 
-    kind: str = "lifters"
-    n_lifters: int = 24
-    lifter_height: float = 0.025
-    lifter_width: float = 0.025
-    lifter_face_angle: float = 60.0
-    n_segments: int = 120
-    mesh_file: str = ""
+    kind: str = param(
+        "lifters", unit=None, choices=LINER_KINDS,
+        doc="``\"lifters\"`` (default: cylinder with ``n_lifters`` lifter bars), "
+            "``\"smooth\"`` (plain faceted cylinder) or ``\"mesh\"`` (``mesh_file``). The "
+            "default bars — 24 trapezoids 25 mm high, 25 mm wide on top, faces at 60° — are "
+            "chosen so that the charge's power draw follows Morrell's C-model from 0.3 to "
+            "0.9 C_s and the charge centrifuges above C_s (docs/mill.md §2 and §9); "
+            "``Liner(n_lifters=8, lifter_face_angle=0)`` is the earlier liner of 8 "
+            "rectangular bars, whose drop heights at 0.6 C_s are closer to the paper's.")
+    n_lifters: int = param(
+        24, unit="count", integer=True, ge=1, le=360,
+        doc="Number of lifter bars, evenly spaced, running the full drum length.")
+    lifter_height: float = param(0.025, unit="m", gt=0.0,
+                                 doc="Radial height of a bar above the shell (below D/4).")
+    lifter_width: float = param(
+        0.025, unit="m", gt=0.0,
+        doc="Width of the top of a bar (tangential), below the lifter pitch.")
+    lifter_face_angle: float = param(
+        60.0, unit="deg", ge=0.0, le=75.0,
+        doc="Angle of each face of a bar from the radial direction: 0 gives a rectangular "
+            "bar, larger angles a trapezoid whose faces run at that angle from the top edges "
+            "down to the shell.")
+    n_segments: int = param(120, unit="count", integer=True, ge=12, le=100000,
+                            doc="Number of straight segments approximating the full circle of "
+                                "the shell cross-section.")
+    mesh_file: str = param(
+        "", unit="path",
+        doc="STL / Gmsh / any meshio-readable surface mesh for ``kind=\"mesh\"``: "
+            "coordinates in metres, drum axis on the z axis, liner spanning 0 <= z <= L; it "
+            "must be closed around the drum (every edge shared by exactly two triangles, "
+            "except edges lying in the end planes).")
+
+    _name: ClassVar[str] = "liner"
 
     def __post_init__(self) -> None:
-        check_choice("liner.kind", self.kind, LINER_KINDS)
-        check_int("liner.n_lifters", self.n_lifters, 1, 360)
-        check_range("liner.lifter_height", self.lifter_height, 0.0, None,
-                    low_inclusive=False, unit="m")
-        check_range("liner.lifter_width", self.lifter_width, 0.0, None,
-                    low_inclusive=False, unit="m")
-        check_range("liner.lifter_face_angle", self.lifter_face_angle, 0.0, 75.0, unit="deg")
-        check_int("liner.n_segments", self.n_segments, 12, 100000)
+        validate(self)
         if self.kind == "mesh":
             p = Path(self.mesh_file)
             if not self.mesh_file or not p.is_file():
@@ -125,6 +129,7 @@ class Liner:
                                      "must be an existing mesh file (STL, Gmsh .msh, ...)")
 
 
+@documented
 @dataclass(frozen=True)
 class Material:
     """Ball material and contact law parameters (paper Table 5, Eqs. 14-15).
@@ -133,75 +138,66 @@ class Material:
     viscous coefficients are derived from the restitution coefficients (see
     :mod:`gearvib.mill.contact`).
 
-    Attributes
-    ----------
-    density : float
-        Ball density ρ [kg/m³].
-    normal_stiffness : float
-        K_n of the linear normal spring (Eq. 14) [N/m].
-    tangential_stiffness : float
-        K_s of the tangential spring (Eq. 15) [N/m].
-    restitution_ball : float
-        Normal coefficient of restitution e of ball–ball contacts, in (0, 1] [-].
-    restitution_wall : float
-        Normal coefficient of restitution e of ball–liner/end-wall contacts [-].
-    friction_ball : float
-        Coulomb friction coefficient μ of ball–ball contacts [-].
-    friction_wall : float
-        Coulomb friction coefficient μ of ball–liner/end-wall contacts [-].
-    rolling_friction : float
-        Rolling-resistance coefficient μ_r (constant directional torque
-        μ_r · R · F_n opposing the relative rolling); 0 = off (default) [-].
+    Examples
+    --------
+    >>> Material(restitution_ball=0.0)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid restitution_ball = 0.0: must be a finite number in (0, 1]
     """
 
-    density: float = 7640.0
-    normal_stiffness: float = 1.0e6
-    tangential_stiffness: float = 1.0e6
-    restitution_ball: float = 0.75
-    restitution_wall: float = 0.75
-    friction_ball: float = 0.30
-    friction_wall: float = 0.30
-    rolling_friction: float = 0.0
+    density: float = param(7640.0, unit="kg/m^3", gt=0.0, doc="Ball density ρ.")
+    normal_stiffness: float = param(1.0e6, unit="N/m", gt=0.0,
+                                    doc="K_n of the linear normal spring (Eq. 14).")
+    tangential_stiffness: float = param(1.0e6, unit="N/m", ge=0.0,
+                                        doc="K_s of the tangential spring (Eq. 15).")
+    restitution_ball: float = param(
+        0.75, unit="-", gt=0.0, le=1.0,
+        doc="Normal coefficient of restitution e of ball–ball contacts.")
+    restitution_wall: float = param(
+        0.75, unit="-", gt=0.0, le=1.0,
+        doc="Normal coefficient of restitution e of ball–liner/end-wall contacts.")
+    friction_ball: float = param(0.30, unit="-", ge=0.0,
+                                 doc="Coulomb friction coefficient μ of ball–ball contacts.")
+    friction_wall: float = param(
+        0.30, unit="-", ge=0.0,
+        doc="Coulomb friction coefficient μ of ball–liner/end-wall contacts.")
+    rolling_friction: float = param(
+        0.0, unit="-", ge=0.0,
+        doc="Rolling-resistance coefficient μ_r (constant directional torque μ_r · R · F_n "
+            "opposing the relative rolling); 0 = off (default).")
 
     def __post_init__(self) -> None:
-        check_range("density", self.density, 0.0, None, low_inclusive=False, unit="kg/m^3")
-        check_range("normal_stiffness", self.normal_stiffness, 0.0, None,
-                    low_inclusive=False, unit="N/m")
-        check_range("tangential_stiffness", self.tangential_stiffness, 0.0, None, unit="N/m")
-        for name in ("restitution_ball", "restitution_wall"):
-            check_range(name, getattr(self, name), 0.0, 1.0, low_inclusive=False)
-        for name in ("friction_ball", "friction_wall", "rolling_friction"):
-            check_range(name, getattr(self, name), 0.0, None)
+        validate(self)
 
 
+@documented
 @dataclass(frozen=True)
 class OperatingPoint:
     """The three operating parameters of the paper's design (Table 1, §2.3).
 
-    Attributes
-    ----------
-    fill : float
-        Ball filling rate F_r: bulk volume of the charge / gross drum volume,
-        in (0, 0.5] [-].
-    speed : float
-        Mill speed N_r as a fraction of the critical speed C_s (Eq. 1), in
-        (0, 2] [-].
-    ball_diameter : float
-        Ball diameter D_b [m] (the paper's Table 5 says "radii 50 mm", its text
-        and Table 1 use diameters: we read 50 mm as the diameter).
+    Examples
+    --------
+    >>> OperatingPoint(fill=0.6)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid fill = 0.6: must be a finite number in (0, 0.5]
     """
 
-    fill: float = 0.30
-    speed: float = 0.6
-    ball_diameter: float = 0.05
+    fill: float = param(0.30, unit="-", gt=0.0, le=0.5,
+                        doc="Ball filling rate F_r: bulk volume of the charge / gross drum volume.")
+    speed: float = param(0.6, unit="-", gt=0.0, le=2.0,
+                         doc="Mill speed N_r as a fraction of the critical speed C_s (Eq. 1).")
+    ball_diameter: float = param(
+        0.05, unit="m", gt=0.0,
+        doc="Ball diameter D_b, below D/4 (the paper's Table 5 says \"radii 50 mm\", its text "
+            "and Table 1 use diameters: we read 50 mm as the diameter).")
 
     def __post_init__(self) -> None:
-        check_range("fill", self.fill, 0.0, 0.5, low_inclusive=False)
-        check_range("speed", self.speed, 0.0, 2.0, low_inclusive=False)
-        check_range("ball_diameter", self.ball_diameter, 0.0, None, low_inclusive=False,
-                    unit="m")
+        validate(self)
 
 
+@documented
 @dataclass(frozen=True)
 class MillScene:
     """Everything that defines a mill simulation except run-time settings.
@@ -209,35 +205,35 @@ class MillScene:
     Default-constructible: ``MillScene()`` is the paper's base case (F_r =
     30 %, N_r = 0.6 C_s, D_b = 50 mm, Table 5 materials) with our default
     liner (24 trapezoidal lifter bars, 25 mm high, 60° faces; docs/mill.md §2).
+    Cross-field rules: D_b < D/4, lifter height < D/4, lifter width < pitch.
 
-    Attributes
-    ----------
-    drum : Drum
-        Shell diameter and length [m].
-    liner : Liner
-        Shell liner mesh description.
-    material : Material
-        Density, stiffnesses, restitution and friction.
-    operating : OperatingPoint
-        F_r [-], N_r [fraction of C_s], D_b [m].
-    packing_fraction : float
-        Bulk packing fraction φ of the charge used to turn F_r into a ball
-        count (:func:`gearvib.mill.packing.ball_count`) [-].
-    gravity : float
-        Gravitational acceleration g, acting along -y [m/s²].
+    Examples
+    --------
+    >>> s = MillScene()
+    >>> round(s.critical_speed * 60 / (2 * 3.141592653589793), 1)  # 42.3/sqrt(D - d) [rpm]
+    48.8
+    >>> round(s.ball_mass, 3)   # rho pi D_b^3 / 6 [kg]
+    0.5
+    >>> s.n_balls
+    553
     """
 
-    drum: Drum = field(default_factory=Drum)
-    liner: Liner = field(default_factory=Liner)
-    material: Material = field(default_factory=Material)
-    operating: OperatingPoint = field(default_factory=OperatingPoint)
-    packing_fraction: float = BULK_PACKING_FRACTION
-    gravity: float = 9.81
+    drum: Drum = param(default_factory=Drum, unit=None, doc="Shell diameter and length.")
+    liner: Liner = param(default_factory=Liner, unit=None, doc="Shell liner mesh description.")
+    material: Material = param(default_factory=Material, unit=None,
+                               doc="Density, stiffnesses, restitution and friction.")
+    operating: OperatingPoint = param(default_factory=OperatingPoint, unit=None,
+                                      doc="F_r [-], N_r [fraction of C_s], D_b [m].")
+    packing_fraction: float = param(
+        BULK_PACKING_FRACTION, unit="-", gt=0.0, le=0.74048,
+        doc="Bulk packing fraction φ of the charge used to turn F_r into a ball count "
+            "(:func:`gearvib.mill.packing.ball_count`); at most the densest sphere packing "
+            "π/√18.")
+    gravity: float = param(9.81, unit="m/s^2", ge=0.0,
+                           doc="Gravitational acceleration g, acting along -y.")
 
     def __post_init__(self) -> None:
-        check_range("packing_fraction", self.packing_fraction, 0.0, 0.74048,
-                    low_inclusive=False)
-        check_range("gravity", self.gravity, 0.0, None, unit="m/s^2")
+        validate(self)
         d_max = self.drum.diameter / 4.0
         check_range("ball_diameter", self.operating.ball_diameter, 0.0, d_max,
                     low_inclusive=False, high_inclusive=False, unit="m (D_b < D/4)")

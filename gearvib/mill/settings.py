@@ -16,64 +16,54 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gearvib.errors import check_int, check_range
+from gearvib.fields import documented, param, validate
 
 
+@documented
 @dataclass(frozen=True)
 class RunSettings:
     """How to run a :class:`~gearvib.mill.scene.MillScene`.
 
-    Attributes
-    ----------
-    duration : float
-        Recorded time [s].
-    settle_time : float
-        Settling under gravity, drum at rest, before rotation [s].
-    warmup : float
-        Rotation at full speed before recording starts [s].
-    output_rate : float
-        Sampling rate of the recorded drum forces [Hz] (default 10 kHz, to
-        feed the gearbox model). Each sample is the mean over its output
-        interval (a box filter, so that short impacts are not aliased away).
-    dt : float or None
-        Time step [s]; ``None`` = ``safety`` × critical step (Eq. 17). Either
-        way the step is rounded *down* so that an output interval is a whole
-        number of steps. A value above the critical step is refused.
-    safety : float
-        Safety factor on the critical step, in (0, 1] [-].
-    seed : int
-        Seed of the random fill (every random choice of a run).
-    threads : int
-        Worker threads (0 = automatic): the embedded engine uses all cores
-        (parallel kernels from 500 balls; results do not depend on it), Yade one
-        thread (only its single-threaded runs are repeatable).
-    snapshot_interval : float
-        Interval of the load-profile snapshots (positions, velocities) during
-        recording [s].
+    Examples
+    --------
+    >>> RunSettings(duration=0.5, output_rate=2000.0).n_samples   # T fs [-]
+    1000
+    >>> RunSettings(safety=1.5)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid safety = 1.5: must be a finite number in (0, 1]
     """
 
-    duration: float = 3.0
-    settle_time: float = 0.5
-    warmup: float = 1.5
-    output_rate: float = 10000.0
-    dt: float | None = None
-    safety: float = 0.1
-    seed: int = 0
-    threads: int = 0
-    snapshot_interval: float = 0.05
+    duration: float = param(3.0, unit="s", gt=0.0, le=3600.0, doc="Recorded time.")
+    settle_time: float = param(0.5, unit="s", ge=0.0, le=60.0,
+                               doc="Settling under gravity, drum at rest, before rotation.")
+    warmup: float = param(1.5, unit="s", ge=0.0, le=3600.0,
+                          doc="Rotation at full speed before recording starts.")
+    output_rate: float = param(
+        10000.0, unit="Hz", ge=1.0, le=1.0e7,
+        doc="Sampling rate of the recorded drum forces (default 10 kHz, to feed the gearbox "
+            "model). Each sample is the mean over its output interval (a box filter, so that "
+            "short impacts are not aliased away).")
+    dt: float | None = param(
+        None, unit="s", gt=0.0, le=1.0, optional=True,
+        doc="Time step; ``None`` = ``safety`` × critical step (Eq. 17). Either way the step is "
+            "rounded *down* so that an output interval is a whole number of steps. A value "
+            "above the critical step is refused.")
+    safety: float = param(0.1, unit="-", gt=0.0, le=1.0,
+                          doc="Safety factor on the critical step.")
+    seed: int = param(0, unit="count", integer=True, ge=0, le=2**63 - 1,
+                      doc="Seed of the random fill (every random choice of a run).")
+    threads: int = param(
+        0, unit="count", integer=True, ge=0, le=4096,
+        doc="Worker threads (0 = automatic): the embedded engine uses all cores (parallel "
+            "kernels from 500 balls; results do not depend on it), Yade one thread (only its "
+            "single-threaded runs are repeatable).")
+    snapshot_interval: float = param(
+        0.05, unit="s", gt=0.0,
+        doc="Interval of the load-profile snapshots (positions, velocities) during recording.")
 
     def __post_init__(self) -> None:
-        check_range("duration", self.duration, 0.0, 3600.0, low_inclusive=False, unit="s")
-        check_range("settle_time", self.settle_time, 0.0, 60.0, unit="s")
-        check_range("warmup", self.warmup, 0.0, 3600.0, unit="s")
-        check_range("output_rate", self.output_rate, 1.0, 1.0e7, unit="Hz")
-        if self.dt is not None:
-            check_range("dt", self.dt, 0.0, 1.0, low_inclusive=False, unit="s")
-        check_range("safety", self.safety, 0.0, 1.0, low_inclusive=False)
-        check_int("seed", self.seed, 0, 2**63 - 1)
-        check_int("threads", self.threads, 0, 4096)
-        check_range("snapshot_interval", self.snapshot_interval, 0.0, None,
-                    low_inclusive=False, unit="s")
+        validate(self)
 
     @property
     def n_samples(self) -> int:
