@@ -52,26 +52,127 @@ from gearvib.errors import check_range
 # analytic helpers (pure Python)
 # ---------------------------------------------------------------------------
 def damping_ratio(restitution: float) -> float:
-    """ζ = −ln e / sqrt(π² + ln² e) of the linear spring-dashpot [-], e in (0, 1]."""
+    """Damping ratio ζ = −ln e / sqrt(π² + ln² e) of the linear spring-dashpot.
+
+    Parameters
+    ----------
+    restitution : float
+        Normal coefficient of restitution e, in (0, 1] [-].
+
+    Returns
+    -------
+    float
+        Damping ratio ζ [-] (0 for e = 1).
+
+    References
+    ----------
+    .. [1] C. Thornton, S. J. Cummins and P. W. Cleary, "An investigation of
+       the comparative behaviour of alternative contact force models during
+       inelastic collisions", *Powder Technology* 233 (2013) 30-46,
+       doi:10.1016/j.powtec.2012.08.012.
+
+    Examples
+    --------
+    >>> damping_ratio(1.0)    # elastic: no damping
+    0.0
+    >>> round(damping_ratio(0.75), 4)   # the paper's e = 0.75
+    0.0912
+    """
     e = check_range("restitution", restitution, 0.0, 1.0, low_inclusive=False)
     le = math.log(e)
     return -le / math.sqrt(math.pi**2 + le**2)
 
 
 def effective_mass(m1: float, m2: float = math.inf) -> float:
-    """m_eff = m1 m2 / (m1 + m2) [kg]; ``m2 = inf`` for a wall."""
+    """Effective mass m_eff = m1 m2 / (m1 + m2) of a two-body contact.
+
+    Parameters
+    ----------
+    m1 : float
+        Mass of the first body [kg].
+    m2 : float
+        Mass of the second body [kg]; ``inf`` (default) for a wall.
+
+    Returns
+    -------
+    float
+        m_eff [kg].
+
+    Examples
+    --------
+    >>> effective_mass(0.5, 0.5)   # two equal balls: half the mass
+    0.25
+    >>> effective_mass(0.5)        # a ball on the (infinitely heavy) drum
+    0.5
+    """
     if math.isinf(m2):
         return float(m1)
     return m1 * m2 / (m1 + m2)
 
 
 def damping_coefficient(restitution: float, stiffness: float, m_eff: float) -> float:
-    """η = 2 ζ(e) sqrt(k m_eff) [N·s/m] for stiffness k [N/m] and m_eff [kg]."""
+    """Viscous coefficient η = 2 ζ(e) sqrt(k m_eff) that gives restitution e.
+
+    Parameters
+    ----------
+    restitution : float
+        Coefficient of restitution e, in (0, 1] [-].
+    stiffness : float
+        Spring stiffness k [N/m].
+    m_eff : float
+        Effective mass [kg].
+
+    Returns
+    -------
+    float
+        η [N·s/m].
+
+    References
+    ----------
+    .. [1] C. Thornton, S. J. Cummins and P. W. Cleary, "An investigation of
+       the comparative behaviour of alternative contact force models during
+       inelastic collisions", *Powder Technology* 233 (2013) 30-46,
+       doi:10.1016/j.powtec.2012.08.012.
+
+    Examples
+    --------
+    It inverts :func:`restitution_from_damping` (K_n = 1e6 N/m, 0.5 kg ball on the wall):
+
+    >>> eta = damping_coefficient(0.75, 1.0e6, 0.5)
+    >>> round(eta, 1)
+    129.0
+    >>> round(restitution_from_damping(eta, 1.0e6, 0.5), 12)
+    0.75
+    """
     return 2.0 * damping_ratio(restitution) * math.sqrt(stiffness * m_eff)
 
 
 def restitution_from_damping(damping: float, stiffness: float, m_eff: float) -> float:
-    """e = exp(−ζ π / sqrt(1 − ζ²)) for η [N·s/m], k [N/m], m_eff [kg] (0 if ζ ≥ 1)."""
+    """Restitution e = exp(−ζ π / sqrt(1 − ζ²)) of a damped linear contact.
+
+    Parameters
+    ----------
+    damping : float
+        Viscous coefficient η [N·s/m].
+    stiffness : float
+        Spring stiffness k [N/m].
+    m_eff : float
+        Effective mass [kg].
+
+    Returns
+    -------
+    float
+        e [-]; 0 when ζ = η / (2 sqrt(k m_eff)) ≥ 1 (no rebound).
+
+    Examples
+    --------
+    The paper's η_n = 1e6 N·s/m is far over-critical for a 0.5 kg ball:
+
+    >>> restitution_from_damping(1.0e6, 1.0e6, 0.5)
+    0.0
+    >>> restitution_from_damping(0.0, 1.0e6, 0.5)   # undamped: elastic
+    1.0
+    """
     zeta = damping / (2.0 * math.sqrt(stiffness * m_eff))
     if zeta >= 1.0:
         return 0.0
@@ -79,14 +180,73 @@ def restitution_from_damping(damping: float, stiffness: float, m_eff: float) -> 
 
 
 def contact_duration(stiffness: float, m_eff: float, restitution: float = 1.0) -> float:
-    """t_c = π / (ω₀ sqrt(1 − ζ²)), ω₀ = sqrt(k / m_eff) [s] (until δ is back to 0)."""
+    """Contact time t_c = π / (ω₀ sqrt(1 − ζ²)), ω₀ = sqrt(k / m_eff), until δ is back to 0.
+
+    Parameters
+    ----------
+    stiffness : float
+        Spring stiffness k [N/m].
+    m_eff : float
+        Effective mass [kg].
+    restitution : float
+        Coefficient of restitution e, in (0, 1] [-] (default 1: undamped).
+
+    Returns
+    -------
+    float
+        Contact duration [s].
+
+    References
+    ----------
+    .. [1] C. Thornton, S. J. Cummins and P. W. Cleary, "An investigation of
+       the comparative behaviour of alternative contact force models during
+       inelastic collisions", *Powder Technology* 233 (2013) 30-46,
+       doi:10.1016/j.powtec.2012.08.012.
+
+    Examples
+    --------
+    Undamped: half a period of the mass-spring, π sqrt(m / k):
+
+    >>> import math
+    >>> math.isclose(contact_duration(1.0e6, 0.5), math.pi * math.sqrt(0.5 / 1.0e6))
+    True
+    >>> round(contact_duration(1.0e6, 0.5, 0.75) * 1e3, 3)   # [ms]
+    2.231
+    """
     zeta = damping_ratio(restitution)
     return math.pi / (math.sqrt(stiffness / m_eff) * math.sqrt(1.0 - zeta**2))
 
 
 def max_overlap(stiffness: float, m_eff: float, v_impact: float, restitution: float = 1.0
                 ) -> float:
-    """Largest overlap of a normal impact at ``v_impact`` [m/s] [m]."""
+    """Largest overlap of a normal impact of the damped linear contact.
+
+    Parameters
+    ----------
+    stiffness : float
+        Spring stiffness k [N/m].
+    m_eff : float
+        Effective mass [kg].
+    v_impact : float
+        Normal approach velocity at first touch [m/s].
+    restitution : float
+        Coefficient of restitution e, in (0, 1] [-] (default 1: undamped).
+
+    Returns
+    -------
+    float
+        Largest overlap δ_max [m].
+
+    Examples
+    --------
+    Undamped, energy balance k δ²/2 = m v²/2 gives δ = v sqrt(m / k):
+
+    >>> import math
+    >>> math.isclose(max_overlap(1.0e6, 0.5, 2.0), 2.0 * math.sqrt(0.5 / 1.0e6))
+    True
+    >>> max_overlap(1.0e6, 0.5, 2.0, 0.75) < max_overlap(1.0e6, 0.5, 2.0)   # damping: less
+    True
+    """
     zeta = damping_ratio(restitution)
     w0 = math.sqrt(stiffness / m_eff)
     if zeta == 0.0:
@@ -101,7 +261,29 @@ def max_overlap(stiffness: float, m_eff: float, v_impact: float, restitution: fl
 # ---------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, inline="always")
 def normal_force(kn: float, cn: float, overlap: float, overlap_rate: float) -> float:
-    """Eq. 14: F_n = K_n δ + η_n dδ/dt [N] (positive = repulsive)."""
+    """Eq. 14: normal contact force F_n = K_n δ + η_n dδ/dt (positive = repulsive).
+
+    Parameters
+    ----------
+    kn : float
+        Normal stiffness K_n [N/m].
+    cn : float
+        Normal damping coefficient η_n [N·s/m].
+    overlap : float
+        Overlap δ > 0 [m].
+    overlap_rate : float
+        dδ/dt [m/s] (positive while approaching).
+
+    Returns
+    -------
+    float
+        F_n [N].
+
+    Examples
+    --------
+    >>> normal_force(1.0e6, 100.0, 1.0e-4, 0.5)   # 100 N spring + 50 N dashpot
+    150.0
+    """
     return kn * overlap + cn * overlap_rate
 
 
@@ -109,16 +291,56 @@ def normal_force(kn: float, cn: float, overlap: float, overlap_rate: float) -> f
 def tangential_force(x0: float, x1: float, x2: float, nx: float, ny: float, nz: float,
                      vx: float, vy: float, vz: float, ks: float, ct: float, mu: float,
                      fn: float, dt: float):
-    """Eq. 15 for one contact and one step.
+    """Eq. 15 for one contact and one step: incremental spring with Coulomb limit.
 
-    ``(x0, x1, x2)`` is the old tangential spring [m], ``(nx, ny, nz)`` the unit
-    contact normal, ``(vx, vy, vz)`` the tangential relative velocity of the first
-    body with respect to the second at the contact point [m/s], ``ks`` [N/m],
-    ``ct`` [N·s/m], ``mu`` [-], ``fn`` the normal force [N], ``dt`` [s].
+    The old spring is first rotated into the plane normal to n (length
+    kept), then incremented by v_t dt; when |F_t| exceeds μ max(F_n, 0) the
+    force is scaled to the limit and the spring set to −F_t / K_s (sliding).
 
-    Returns ``(f0, f1, f2, x0, x1, x2, sliding)``: the tangential force on the first
-    body [N] and the updated spring [m]. The old spring is first rotated into the
-    plane normal to n (length kept), then incremented by v_t dt.
+    Parameters
+    ----------
+    x0, x1, x2 : float
+        The old tangential spring ξ [m].
+    nx, ny, nz : float
+        Unit contact normal [-].
+    vx, vy, vz : float
+        Tangential relative velocity of the first body with respect to the
+        second at the contact point [m/s].
+    ks : float
+        Tangential stiffness K_s [N/m].
+    ct : float
+        Tangential damping η_s [N·s/m].
+    mu : float
+        Coulomb friction coefficient μ [-].
+    fn : float
+        Normal force [N].
+    dt : float
+        Time step [s].
+
+    Returns
+    -------
+    tuple
+        ``(f0, f1, f2, x0, x1, x2, sliding)``: the tangential force on the
+        first body [N], the updated spring [m] and whether it slides.
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    Sticking (|K_s ξ| = 1 N below μ F_n = 3 N), then sliding (limited to 3 N):
+
+    >>> f = tangential_force(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0,
+    ...                      1.0e6, 0.0, 0.3, 10.0, 1.0e-6)
+    >>> round(f[0], 9), f[6]
+    (-1.0, False)
+    >>> f = tangential_force(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 10.0, 0.0, 0.0,
+    ...                      1.0e6, 0.0, 0.3, 10.0, 1.0e-6)
+    >>> round(f[0], 9), round(f[3] * 1e6, 9), f[6]
+    (-3.0, 3.0, True)
     """
     old2 = x0 * x0 + x1 * x1 + x2 * x2
     xn = x0 * nx + x1 * ny + x2 * nz

@@ -15,7 +15,35 @@ FACE, EDGE_AB, EDGE_BC, EDGE_CA, VERT_A, VERT_B, VERT_C = range(7)
 
 @njit(cache=True, inline="always")
 def closest_point_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
-    """Closest point (qx, qy, qz) of triangle abc to p, and its region code."""
+    """Closest point (qx, qy, qz) of triangle abc to point p, and its region code.
+
+    Parameters
+    ----------
+    px, py, pz : float
+        The point p [m].
+    ax, ay, az, bx, by, bz, cx, cy, cz : float
+        The triangle's vertices a, b, c [m].
+
+    Returns
+    -------
+    tuple
+        ``(qx, qy, qz, region)``: the closest point [m] and the feature it lies
+        on (0 face, 1-3 edges ab, bc, ca, 4-6 vertices a, b, c).
+
+    References
+    ----------
+    .. [1] C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann, 2005,
+       §5.1.5, doi:10.1201/b14581.
+
+    Examples
+    --------
+    Above the face of the unit right triangle in z = 0, and beyond vertex b:
+
+    >>> closest_point_on_triangle(0.2, 0.2, 1.0, 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    (0.2, 0.2, 0.0, 0)
+    >>> closest_point_on_triangle(2.0, -1.0, 0.0, 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    (1.0, 0.0, 0.0, 5)
+    """
     abx, aby, abz = bx - ax, by - ay, bz - az
     acx, acy, acz = cx - ax, cy - ay, cz - az
     apx, apy, apz = px - ax, py - ay, pz - az

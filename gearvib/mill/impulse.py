@@ -103,6 +103,20 @@ def impulsive_statistics(force_x: Any, force_y: Any, rate: float,
     Randall, R. B. (2011). *Vibration-based Condition Monitoring*, Wiley,
     §3.6 (kurtosis and crest factor as impulsiveness indicators),
     doi:10.1002/9780470977668.
+
+    Examples
+    --------
+    Gaussian noise has kurtosis 3; one large impact raises it:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> fx, fy = rng.normal(size=20000), rng.normal(size=20000)
+    >>> s = impulsive_statistics(fx, fy, 10000.0)
+    >>> round(s["kurtosis_x"], 1)
+    3.0
+    >>> fx[5000] = 50.0
+    >>> impulsive_statistics(fx, fy, 10000.0)["kurtosis_x"] > 10
+    True
     """
     fx = np.asarray(force_x, dtype=float).ravel()
     fy = np.asarray(force_y, dtype=float).ravel()
@@ -126,6 +140,35 @@ def impulsive_statistics(force_x: Any, force_y: Any, rate: float,
 
 
 def result_impulsive_statistics(result) -> dict[str, float]:
-    """:func:`impulsive_statistics` of a :class:`~gearvib.mill.result.MillResult`'s
-    total drum force (shell + end walls) at its ``settings.output_rate`` [Hz]."""
+    """:func:`impulsive_statistics` of a :class:`~gearvib.mill.result.MillResult`'s total drum force.
+
+    The total force is shell + end walls, at the result's
+    ``settings.output_rate`` [Hz].
+
+    Parameters
+    ----------
+    result : gearvib.mill.result.MillResult
+        A recorded mill run.
+
+    Returns
+    -------
+    dict
+        As :func:`impulsive_statistics`: kurtosis [-], peak/σ [-] and
+        excursion rates [1/s] of F_x, F_y and |F|.
+
+    Examples
+    --------
+    A synthetic record (no DEM run): Gaussian shell force, no end-wall force.
+
+    >>> import numpy as np
+    >>> from gearvib.mill.result import MillResult
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> n = 20000
+    >>> f = np.random.default_rng(1).normal(size=(n, 3))
+    >>> r = MillResult(MillScene(), RunSettings(duration=2.0), "embedded", np.arange(n) / 1e4,
+    ...                f, np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.zeros(n, int), np.zeros(n))
+    >>> round(result_impulsive_statistics(r)["kurtosis_y"], 1)
+    3.0
+    """
     return impulsive_statistics(result.force_x, result.force_y, result.settings.output_rate)

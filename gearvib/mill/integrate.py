@@ -34,26 +34,100 @@ from gearvib.mill.jit import serial_clone as _serial_clone
 
 
 def omega_max(scene) -> float:
-    """ω_max = sqrt(14 max(K_n, K_s) / m) [rad/s] (see module docstring)."""
+    """Highest angular frequency of the ball bed ω_max = sqrt(14 max(K_n, K_s) / m) [rad/s].
+
+    See the module docstring for the two factors (rolling-coupled tangential
+    pair, chain of balls).
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (its material stiffnesses [N/m] and ball mass [kg]).
+
+    Returns
+    -------
+    float
+        ω_max [rad/s].
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import MillScene
+    >>> round(omega_max(MillScene()), 1)   # sqrt(14 * 1e6 N/m / 0.5 kg)
+    5291.3
+    """
     mat = scene.material
     return math.sqrt(14.0 * max(mat.normal_stiffness, mat.tangential_stiffness)
                      / scene.ball_mass)
 
 
 def critical_time_step(scene) -> float:
-    """Eq. 17 with damping: dt_cr = 2/ω_max · (sqrt(1 + ζ²) − ζ) [s], ζ of the
-    smaller restitution coefficient."""
+    """Eq. 17 with damping: dt_cr = 2/ω_max · (sqrt(1 + ζ²) − ζ) [s].
+
+    ζ is the damping ratio of the smaller of the two restitution coefficients.
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (material and ball size).
+
+    Returns
+    -------
+    float
+        Critical leapfrog step dt_cr [s].
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import MillScene
+    >>> s = MillScene()
+    >>> dt = critical_time_step(s)
+    >>> round(dt * 1e6, 1)   # [µs]
+    345.1
+    >>> dt < 2.0 / omega_max(s)   # damping lowers the undamped limit 2 / omega_max
+    True
+    """
     e = min(scene.material.restitution_ball, scene.material.restitution_wall)
     z = damping_ratio(e)
     return 2.0 / omega_max(scene) * (math.sqrt(1.0 + z * z) - z)
 
 
 def choose_time_step(scene, settings) -> tuple[float, int]:
-    """The step [s] and steps per output sample for a run.
+    """The time step [s] and the steps per output sample of a run.
 
     ``settings.dt`` (or ``safety · dt_cr``) is rounded down so that one output
-    interval ``1 / output_rate`` is a whole number of steps. A requested dt
-    above the critical step raises :class:`ParameterError` naming dt_cr.
+    interval ``1 / output_rate`` is a whole number of steps.
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene.
+    settings : gearvib.mill.settings.RunSettings
+        Its ``dt`` [s] or ``safety`` [-], and ``output_rate`` [Hz].
+
+    Returns
+    -------
+    dt : float
+        The step [s].
+    per_sample : int
+        Steps per output sample [-].
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        A requested dt above the critical step (the message names dt_cr).
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> dt, per = choose_time_step(MillScene(), RunSettings(output_rate=10000.0))
+    >>> per, round(dt * per * 10000.0, 12)   # whole steps per 0.1 ms sample
+    (3, 1.0)
     """
     dt_cr = critical_time_step(scene)
     target = settings.safety * dt_cr if settings.dt is None else settings.dt
@@ -67,17 +141,56 @@ def choose_time_step(scene, settings) -> tuple[float, int]:
 
 def _leapfrog_kernel(pos, vel, angvel, dt, theta_next, ref_lab, ref_c, ref_s, disp2, bad,
                      bound_r, zmargin, length):
-    """Positions of one Eq.-16 step in place, ``x(t + dt) = x(t) + v(t + dt/2) dt``,
-    for all balls (parallel); the velocities ``vel`` [m/s] (and ``angvel``
-    [rad/s]) are already the half-step ones (the engine's force kernel updates
-    them, so that the forces never go through memory).
+    """Positions of one Eq.-16 step in place, ``x(t + dt) = x(t) + v(t + dt/2) dt``.
 
-    Also records, per ball, the squared displacement since the last list build in
-    ``disp2`` (N,) [m²]: the larger of the one in the lab frame (from ``ref_lab``)
-    and the one in the drum frame, turned by ``theta_next`` [rad] now and by the
-    angle of cosine/sine ``ref_c, ref_s`` at the build; and flags in ``bad`` balls
-    whose state is not finite or whose centre left the box ``x² + y² < bound_r²``,
-    ``−zmargin < z < L + zmargin`` [m].
+    For all balls (parallel; ``leapfrog_serial`` is the one-thread clone). The
+    velocities ``vel`` [m/s] (and ``angvel`` [rad/s]) are already the
+    half-step ones (the engine's force kernel updates them, so that the
+    forces never go through memory).
+
+    Parameters
+    ----------
+    pos, vel, angvel : numpy.ndarray
+        (N, 3) positions [m] (updated), velocities [m/s], angular velocities [rad/s].
+    dt : float
+        Time step [s].
+    theta_next : float
+        Drum angle after the step [rad].
+    ref_lab : numpy.ndarray
+        (N, 3) positions at the last neighbour-list build [m].
+    ref_c, ref_s : float
+        Cosine and sine of the drum angle at that build [-].
+    disp2 : numpy.ndarray
+        (N,) out: squared displacement since the build [m²], the larger of the
+        one in the lab frame and the one in the drum frame.
+    bad : numpy.ndarray
+        (N,) bool out: state not finite, or centre outside the box
+        ``x² + y² < bound_r²``, ``−zmargin < z < L + zmargin``.
+    bound_r, zmargin, length : float
+        That box [m].
+
+    Returns
+    -------
+    None
+        The arrays are updated in place.
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    One ball moving at 1 m/s along x for 0.1 s, drum at rest:
+
+    >>> import numpy as np
+    >>> pos = np.array([[0.0, 0.0, 0.2]]); vel = np.array([[1.0, 0.0, 0.0]])
+    >>> disp2, bad = np.zeros(1), np.zeros(1, dtype=np.bool_)
+    >>> leapfrog_serial(pos, vel, np.zeros((1, 3)), 0.1, 0.0, pos.copy(), 1.0, 0.0,
+    ...                 disp2, bad, 0.4, 0.01, 0.4)
+    >>> float(pos[0, 0]), round(float(disp2[0]), 12), bool(bad[0])
+    (0.1, 0.01, False)
     """
     c = math.cos(theta_next)
     s = math.sin(theta_next)

@@ -13,6 +13,7 @@ does not change any result (every ball writes its own rows).
 
 from __future__ import annotations
 
+import inspect
 import os
 import types
 from collections.abc import Callable
@@ -28,14 +29,38 @@ if ("NUMBA_THREADING_LAYER" not in os.environ
 
 
 def serial_clone(func: Callable, name: str) -> Callable:
-    """A copy of ``func`` under another name, so that numba can compile (and cache)
-    a one-thread variant of a ``prange`` kernel beside the parallel one.
+    """A copy of ``func`` under another name, for a one-thread variant of a ``prange`` kernel.
 
-    With ``parallel=False`` numba runs ``prange`` as ``range``: the same
-    arithmetic in index order, hence bitwise the same results.
+    numba compiles (and caches) the clone separately from the parallel
+    original. With ``parallel=False`` numba runs ``prange`` as ``range``: the
+    same arithmetic in index order, hence bitwise the same results.
+
+    Parameters
+    ----------
+    func : callable
+        The Python function (not a dispatcher) to copy.
+    name : str
+        The clone's ``__name__`` and ``__qualname__``.
+
+    Returns
+    -------
+    callable
+        A new function with the same code, globals, defaults and closure;
+        its docstring is func's, after a line naming the original.
+
+    Examples
+    --------
+    >>> def kernel(x):
+    ...     return 2 * x
+    >>> k1 = serial_clone(kernel, "kernel_serial")
+    >>> k1.__name__, k1(3)
+    ('kernel_serial', 6)
+    >>> k1.__doc__
+    'One-thread variant of ``kernel`` (same arithmetic, index order).'
     """
     g = types.FunctionType(func.__code__.replace(co_name=name, co_qualname=name),
                            func.__globals__, name, func.__defaults__, func.__closure__)
     g.__qualname__ = name
-    g.__doc__ = f"One-thread variant of ``{func.__name__}`` (same arithmetic, index order)."
+    g.__doc__ = (f"One-thread variant of ``{func.__name__}`` (same arithmetic, index order)."
+                 + ("\n\n" + inspect.cleandoc(func.__doc__) if func.__doc__ else ""))
     return g

@@ -29,13 +29,34 @@ BYTES_PER_SNAPSHOT_BALL = 48
 
 
 def run_size(scene: Any, settings: Any) -> dict[str, float]:
-    """Estimated size of a DEM run, before any work: balls, steps, memory [B].
+    """Estimated size of a DEM run, before any work: balls, steps, memory.
 
     ``memory_bytes`` = balls × (:data:`BYTES_PER_BALL` + snapshots ×
     :data:`BYTES_PER_SNAPSHOT_BALL`) + recorded samples × 64 B; an upper
     estimate of the embedded engine's arrays (Yade's own are of the same
     order per ball). ``particle_steps`` = balls × time steps of settle,
     warm-up and record.
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (ball count, time step).
+    settings : gearvib.mill.settings.RunSettings
+        Durations [s], output rate [Hz] and snapshot interval [s].
+
+    Returns
+    -------
+    dict
+        ``n_balls`` [-], ``time_step_s`` [s], ``steps`` [-],
+        ``particle_steps`` [-], ``memory_bytes`` [B].
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> size = run_size(MillScene(), RunSettings(duration=1.0, warmup=0.0, settle_time=0.0))
+    >>> size["n_balls"], size["steps"] * size["time_step_s"]   # 1 s of simulated time [s]
+    (553, 1.0)
     """
     from gearvib.mill.integrate import choose_time_step
 
@@ -51,7 +72,18 @@ def run_size(scene: Any, settings: Any) -> dict[str, float]:
 
 
 def physical_memory() -> float:
-    """Physical memory of this machine [B] (inf where unknown)."""
+    """Physical memory of this machine [B] (inf where unknown).
+
+    Returns
+    -------
+    float
+        Installed RAM [B], from ``os.sysconf``.
+
+    Examples
+    --------
+    >>> physical_memory() > 2**20   # more than 1 MiB
+    True
+    """
     try:
         return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
@@ -63,7 +95,40 @@ def check_run_size(scene: Any, settings: Any, force: bool = False) -> dict[str, 
 
     Call it before any work; the error names ``ball_diameter`` (too many
     balls) or ``duration`` (too much memory), which the CLI shows as
-    ``--ball-diameter`` / ``--duration``. Returns :func:`run_size`.
+    ``--ball-diameter`` / ``--duration``.
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene.
+    settings : gearvib.mill.settings.RunSettings
+        The run settings.
+    force : bool
+        Return the estimate without refusing.
+
+    Returns
+    -------
+    dict
+        :func:`run_size`.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        Above :data:`MAX_BALLS` balls or :data:`MAX_MEMORY_FRACTION` of the memory.
+
+    Examples
+    --------
+    2 mm balls in the paper's drum: 8.64 million balls.
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> scene = MillScene.from_operating_point(ball_diameter=0.002)
+    >>> check_run_size(scene, RunSettings(), force=True)["n_balls"]
+    8640000
+    >>> check_run_size(scene, RunSettings())
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid ball_diameter = 0.002: gives 8,640,000 balls ...
     """
     size = run_size(scene, settings)
     if force:

@@ -31,7 +31,35 @@ GAP = 0.02
 
 
 def ball_count(scene) -> int:
-    """Number of balls N = round(F_r · V_drum · φ / V_ball) [-] (at least 1)."""
+    """Number of balls N = round(F_r · V_drum · φ / V_ball) (at least 1).
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        Its filling rate F_r [-], drum volume [m³], packing fraction φ [-] and
+        ball diameter D_b [m].
+
+    Returns
+    -------
+    int
+        N [-].
+
+    References
+    ----------
+    .. [1] L. G. Austin, R. R. Klimpel and P. T. Luckie, *Process Engineering
+       of Size Reduction: Ball Milling*, SME-AIME, New York, 1984, §9.
+
+    Examples
+    --------
+    The paper's base case (F_r = 0.3, D = 0.8 m, L = 0.4 m, D_b = 50 mm, φ = 0.6):
+
+    >>> import math
+    >>> from gearvib.mill.scene import MillScene
+    >>> ball_count(MillScene())
+    553
+    >>> round(0.3 * math.pi * 0.8**2 * 0.4 / 4 * 0.6 / (math.pi * 0.05**3 / 6))
+    553
+    """
     op = scene.operating
     v_ball = math.pi * op.ball_diameter**3 / 6.0
     return max(1, int(round(op.fill * scene.drum.volume * scene.packing_fraction / v_ball)))
@@ -57,7 +85,27 @@ def _fcc_sites(r_free: float, z_lo: float, z_hi: float, a: float) -> np.ndarray:
 
 
 def free_radius(scene) -> float:
-    """Radius of the largest axis-centred cylinder free of liner [m]."""
+    """Radius of the largest axis-centred cylinder free of liner [m].
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (drum radius and liner).
+
+    Returns
+    -------
+    float
+        The radius [m]: the inscribed radius of the faceted shell, or the
+        innermost point of the lifters.
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import Liner, MillScene
+    >>> round(free_radius(MillScene(liner=Liner(kind="smooth"))), 5)  # 0.4 cos(pi / 120)
+    0.39986
+    >>> round(free_radius(MillScene()), 3)    # 25 mm lifter bars: 0.4 - 0.025 m
+    0.375
+    """
     from gearvib.mill.liner import liner_mesh
 
     if scene.liner.kind == "smooth":
@@ -67,11 +115,39 @@ def free_radius(scene) -> float:
 
 
 def initial_packing(scene, seed: int = 0) -> np.ndarray:
-    """Seeded random non-overlapping ball centres, shape (N, 3) [m], lab frame.
+    """Seeded random non-overlapping ball centres in the lab frame.
 
     Both engines start from these positions (drum angle 0, all velocities
-    zero). Raises :class:`~gearvib.errors.ParameterError` when the N balls do
-    not fit into the free space of the drum.
+    zero).
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (ball count and size, free space of the drum).
+    seed : int
+        Seed of the random choice of lattice sites and offsets.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (N, 3) ball centres [m].
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        When the N balls do not fit into the free space of the drum.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> pos = initial_packing(scene, seed=1)
+    >>> pos.shape
+    (37, 3)
+    >>> d = np.linalg.norm(pos[:, None] - pos[None], axis=-1) + np.eye(len(pos))
+    >>> bool(d.min() > scene.operating.ball_diameter)   # no two balls overlap
+    True
     """
     n = ball_count(scene)
     d = scene.operating.ball_diameter

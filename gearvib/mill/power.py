@@ -45,7 +45,36 @@ from gearvib.errors import check_range
 
 
 def bond_power_per_tonne(diameter: float, fill: float, speed_fraction: float) -> float:
-    """Bond's kW_b [kW per metric tonne of balls]; D [m], V_p = F_r [-], φ [-]."""
+    """Bond's ball-mill power per tonne of balls kW_b = 4.879 D^0.3 (3.2 − 3 V_p) φ (1 − 0.1 / 2^(9 − 10 φ)).
+
+    Parameters
+    ----------
+    diameter : float
+        Mill diameter inside the liners D [m].
+    fill : float
+        Fraction V_p of the mill volume taken by the ball charge (our F_r), in [0, 1] [-].
+    speed_fraction : float
+        Fraction φ of the critical speed [-].
+
+    Returns
+    -------
+    float
+        kW_b [kW per metric tonne of balls].
+
+    References
+    ----------
+    .. [1] F. C. Bond, *Crushing and Grinding Calculations*, Allis-Chalmers
+       Manufacturing Co., 1961 (metric form: C. A. Rowland and D. M. Kjos,
+       "Rod and ball mills", in *Mineral Processing Plant Design*, SME-AIME,
+       1980, 239-278).
+
+    Examples
+    --------
+    >>> round(bond_power_per_tonne(0.8, 0.3, 0.6), 3)   # the paper's drum, F_r 0.3, 0.6 C_s
+    6.218
+    >>> round(4.879 * 0.8**0.3 * (3.2 - 0.9) * 0.6 * (1 - 0.1 / 2**3), 3)   # by hand
+    6.218
+    """
     d = check_range("diameter", diameter, 0.0, None, low_inclusive=False, unit="m")
     vp = check_range("fill", fill, 0.0, 1.0)
     phi = check_range("speed", speed_fraction, 0.0, None)
@@ -53,25 +82,138 @@ def bond_power_per_tonne(diameter: float, fill: float, speed_fraction: float) ->
 
 
 def bond_power(diameter: float, fill: float, speed_fraction: float, ball_mass: float) -> float:
-    """Bond's power draw [W] for a ball charge of ``ball_mass`` [kg]."""
+    """Bond's power draw for a ball charge of ``ball_mass``.
+
+    Parameters
+    ----------
+    diameter : float
+        Mill diameter inside the liners D [m].
+    fill : float
+        Ball-charge volume fraction V_p [-].
+    speed_fraction : float
+        Fraction φ of the critical speed [-].
+    ball_mass : float
+        Mass of the ball charge [kg].
+
+    Returns
+    -------
+    float
+        Power [W] = kW_b [kW/t] × ball_mass [t] × 1000.
+
+    References
+    ----------
+    .. [1] F. C. Bond, *Crushing and Grinding Calculations*, Allis-Chalmers
+       Manufacturing Co., 1961 (metric form: C. A. Rowland and D. M. Kjos,
+       "Rod and ball mills", in *Mineral Processing Plant Design*, SME-AIME,
+       1980, 239-278).
+
+    Examples
+    --------
+    One tonne of balls draws kW_b kilowatts:
+
+    >>> bond_power(0.8, 0.3, 0.6, 1000.0) == 1000.0 * bond_power_per_tonne(0.8, 0.3, 0.6)
+    True
+    """
     return 1000.0 * bond_power_per_tonne(diameter, fill, speed_fraction) * ball_mass / 1000.0
 
 
 def segment_half_angle(fill: float) -> float:
-    """Half angle β [rad] of the circular segment filling the fraction ``fill`` of a circle."""
+    """Half angle β of the circular segment filling the fraction ``fill`` of a circle.
+
+    Solves (2β − sin 2β) / (2π) = fill.
+
+    Parameters
+    ----------
+    fill : float
+        Area fraction of the circle, in (0, 1) [-].
+
+    Returns
+    -------
+    float
+        β [rad].
+
+    References
+    ----------
+    .. [1] R. Hogg and D. W. Fuerstenau, "Power relationships for tumbling
+       mills", *Trans. SME/AIME* 252 (1972) 418-423.
+
+    Examples
+    --------
+    Half the circle is the segment of half angle π/2:
+
+    >>> import math
+    >>> math.isclose(segment_half_angle(0.5), math.pi / 2)
+    True
+    """
     f = check_range("fill", fill, 0.0, 1.0, low_inclusive=False, high_inclusive=False)
     return brentq(lambda b: (2.0 * b - math.sin(2.0 * b)) / (2.0 * math.pi) - f, 1e-9, math.pi)
 
 
 def segment_centroid_radius(radius: float, fill: float) -> float:
-    """Distance r_c [m] of the centroid of that segment from the centre (radius [m])."""
+    """Distance r_c = 4 R sin³β / (3 (2β − sin 2β)) of the segment's centroid from the centre.
+
+    Parameters
+    ----------
+    radius : float
+        Circle radius R [m].
+    fill : float
+        Area fraction of the segment, in (0, 1) [-].
+
+    Returns
+    -------
+    float
+        r_c [m].
+
+    References
+    ----------
+    .. [1] R. Hogg and D. W. Fuerstenau, "Power relationships for tumbling
+       mills", *Trans. SME/AIME* 252 (1972) 418-423.
+
+    Examples
+    --------
+    A half disc: the textbook centroid 4 R / (3 π):
+
+    >>> import math
+    >>> math.isclose(segment_centroid_radius(1.0, 0.5), 4.0 / (3.0 * math.pi))
+    True
+    """
     b = segment_half_angle(fill)
     return 4.0 * radius * math.sin(b) ** 3 / (3.0 * (2.0 * b - math.sin(2.0 * b)))
 
 
 def torque_arm_power(omega: float, mass: float, r_c: float, alpha: float,
                      gravity: float = 9.81) -> float:
-    """P = ω M g r_c sin α [W]: ω [rad/s], M [kg], r_c [m], α [rad] from the vertical."""
+    """Torque-arm power P = ω M g r_c sin α of a charge held off-centre.
+
+    Parameters
+    ----------
+    omega : float
+        Drum speed ω [rad/s].
+    mass : float
+        Charge mass M [kg].
+    r_c : float
+        Distance of the charge's centre of mass from the axis [m].
+    alpha : float
+        Angle of that centre from the vertical [rad].
+    gravity : float
+        g [m/s²].
+
+    Returns
+    -------
+    float
+        P [W].
+
+    References
+    ----------
+    .. [1] R. Hogg and D. W. Fuerstenau, "Power relationships for tumbling
+       mills", *Trans. SME/AIME* 252 (1972) 418-423.
+
+    Examples
+    --------
+    >>> import math
+    >>> round(torque_arm_power(3.0, 100.0, 0.2, math.pi / 2, 10.0), 6)   # 3 * 100 * 10 * 0.2
+    600.0
+    """
     return omega * mass * gravity * r_c * math.sin(alpha)
 
 
@@ -98,6 +240,12 @@ class MorrellPower:
         φ, mill speed over the critical speed sqrt(2 g / D) of the shell [-].
     centrifuged : bool
         φ is at or above Morrell's centrifuging speed 0.35 (3.364 − J).
+
+    Examples
+    --------
+    >>> p = morrell_power(0.8, 0.4, 0.3, 3.0, 7640.0 * 0.6)
+    >>> p.power == MORRELL_K * p.theoretical_power, p.centrifuged
+    (True, False)
     """
 
     power: float
@@ -133,6 +281,46 @@ def morrell_power(diameter: float, length: float, fill: float, omega: float,
     and ``power = k P_t``. The model is for overflow/grate mills with a slurry;
     for a dry charge the slurry-pool term (ρ_p, θ_TO) is zero. Above φ_c the
     charge is centrifuged (θ_S = θ_T = π/2) and only the kinetic term is left.
+
+    Parameters
+    ----------
+    diameter : float
+        Mill diameter D inside the liner [m].
+    length : float
+        Mill length L [m].
+    fill : float
+        Charge volume fraction J, voids included, in (0, 0.5] [-].
+    omega : float
+        Drum speed ω [rad/s].
+    charge_density : float
+        Bulk density ρ_c of the charge, voids included [kg/m³].
+    k : float
+        Calibration factor [-] (1.26, Morrell 1996).
+    gravity : float
+        g [m/s²].
+
+    Returns
+    -------
+    MorrellPower
+        Net and theoretical power [W], shoulder and toe angles [rad].
+
+    References
+    ----------
+    .. [1] S. Morrell, "Power draw of wet tumbling mills and its relationship
+       to charge dynamics - Part 2: an empirical approach to modelling of mill
+       power draw", *Trans. IMM Sect. C* 105 (1996) C54-C62.
+
+    Examples
+    --------
+    The paper's drum at 0.6 of the shell's critical speed sqrt(2 g / D):
+
+    >>> import math
+    >>> w = 0.6 * math.sqrt(2 * 9.81 / 0.8)
+    >>> p = morrell_power(0.8, 0.4, 0.3, w, 7640.0 * 0.6)
+    >>> round(p.speed_fraction, 6), round(p.power)   # [-], [W]
+    (0.6, 1148)
+    >>> p.shoulder_angle < math.pi / 2 < p.toe_angle
+    True
     """
     d = check_range("diameter", diameter, 0.0, None, low_inclusive=False, unit="m")
     length = check_range("length", length, 0.0, None, low_inclusive=False, unit="m")

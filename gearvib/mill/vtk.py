@@ -10,9 +10,44 @@ import numpy as np
 
 
 def export_vtk(result, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write per snapshot ``balls_XXXX.vtu`` (vertex cells; point data ``radius`` [m],
-    ``velocity`` [m/s], ``speed`` [m/s]) and ``liner_XXXX.vtu`` (the liner turned
-    to the snapshot's drum angle), plus ``mill.pvd`` (time series); atomic writes."""
+    """Write the load-profile snapshots of a mill run as VTK files for ParaView.
+
+    Per snapshot ``balls_XXXX.vtu`` (vertex cells; point data ``radius`` [m],
+    ``velocity`` [m/s], ``speed`` [m/s]) and ``liner_XXXX.vtu`` (the liner
+    turned to the snapshot's drum angle), plus ``mill.pvd`` (time series);
+    atomic writes.
+
+    Parameters
+    ----------
+    result : gearvib.mill.result.MillResult
+        A run with snapshots (positions [m], velocities [m/s]).
+    directory : str or path-like
+        Output folder (created).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, ``mill.pvd`` last.
+
+    Examples
+    --------
+    One snapshot of two balls at rest (a synthetic result, no DEM run):
+
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from gearvib.mill.result import MillResult
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> z = np.zeros(2)
+    >>> r = MillResult(MillScene(), RunSettings(duration=0.1), "embedded", np.arange(2) * 1e-4,
+    ...                np.zeros((2, 3)), np.zeros((2, 3)), z, z, z.astype(int), z,
+    ...                snapshot_time=np.zeros(1),
+    ...                snapshot_positions=np.array([[[0.0, -0.3, 0.1], [0.05, -0.3, 0.1]]]),
+    ...                snapshot_velocities=np.zeros((1, 2, 3)))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     print([p.name for p in export_vtk(r, d)])
+    ['balls_0000.vtu', 'liner_0000.vtu', 'mill.pvd']
+    """
     import meshio
 
     from gearvib.io import atomic_path

@@ -1,0 +1,96 @@
+"""Every public function and class of gearvib.model and gearvib.mill is documented (issue 13.4).
+
+"Public" = no leading underscore, defined in that module (not imported), a
+plain function, a class or a numba dispatcher. Each needs a numpydoc
+``Examples`` section holding a ``>>>`` line (the examples themselves run
+under ``pytest --doctest-modules gearvib``), and a ``Parameters`` section
+(``Attributes`` for a class) whenever it takes arguments.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import re
+
+import pytest
+
+import gearvib.mill
+import gearvib.model
+
+# Owned by other helpers while issue 13 is in progress; the lead shrinks this
+# list after merging their branches (13.1 engine registry, 13.2 kernel records).
+EXCLUDED_MODULES = {
+    "gearvib.mill.engine",  # 13.1: being rebuilt as the engine registry
+}
+EXCLUDED = {
+    # 13.2: the embedded engine's kernel internals are being rewritten as records;
+    # only run_embedded carries an Example for now.
+    "gearvib.mill.engine_embedded.Recorder",
+    "gearvib.mill.engine_embedded.DemSystem",
+    "gearvib.mill.engine_embedded.contact_parameters",
+    "gearvib.mill.engine_embedded.make_system",
+    "gearvib.mill.engine_embedded.advance",
+    "gearvib.mill.engine_embedded.ball_forces_parallel",
+    "gearvib.mill.engine_embedded.ball_forces_serial",
+}
+
+
+def _modules():
+    for pkg in (gearvib.model, gearvib.mill):
+        for info in pkgutil.iter_modules(pkg.__path__):
+            name = f"{pkg.__name__}.{info.name}"
+            if name not in EXCLUDED_MODULES:
+                yield name
+
+
+def _public(modname):
+    mod = importlib.import_module(modname)
+    for name, obj in vars(mod).items():
+        if name.startswith("_"):
+            continue
+        func = getattr(obj, "py_func", None)  # numba dispatcher
+        if func is not None and not inspect.isclass(obj):
+            if getattr(func, "__module__", None) == modname:
+                yield f"{modname}.{name}", obj, func
+            continue
+        if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == modname:
+            yield f"{modname}.{name}", obj, obj
+
+
+PUBLIC = [p for m in _modules() for p in _public(m) if p[0] not in EXCLUDED]
+
+
+def _takes_arguments(target) -> bool:
+    try:
+        sig = inspect.signature(target)
+    except (TypeError, ValueError):
+        return False
+    return any(p.name not in ("self", "cls") for p in sig.parameters.values())
+
+
+def _section(doc: str, title: str) -> bool:
+    return re.search(rf"^\s*{title}\n\s*-{{3,}}\s*$", doc, re.M) is not None
+
+
+def test_the_walk_finds_the_package():
+    names = {p[0] for p in PUBLIC}
+    assert "gearvib.mill.critical_speed.critical_speed_rpm" in names
+    assert "gearvib.model.shaft_element.timoshenko_bending_element" in names
+    assert "gearvib.mill.contact.normal_force" in names  # numba dispatchers too
+    assert "gearvib.mill.contact.closest_point_on_triangle" not in names  # imported
+    assert len(PUBLIC) > 120
+
+
+@pytest.mark.parametrize(("qualname", "obj", "target"), PUBLIC, ids=[p[0] for p in PUBLIC])
+def test_public_object_has_numpydoc_examples(qualname, obj, target):
+    doc = inspect.getdoc(obj) or ""
+    assert _section(doc, "Examples") and ">>>" in doc.split("Examples", 1)[1], \
+        f"{qualname}: no Examples section with a >>> line"
+    if inspect.isclass(obj):
+        if _takes_arguments(obj):
+            assert _section(doc, "Parameters") or _section(doc, "Attributes"), \
+                f"{qualname}: no Parameters/Attributes section"
+    elif _takes_arguments(target):
+        assert _section(doc, "Parameters"), f"{qualname}: no Parameters section"
