@@ -868,6 +868,34 @@ def run_embedded(scene, settings, progress: Callable[[float], None] | None = Non
         when more than one thread is available and N >= 500 with numba's OpenMP
         threading layer (the default here; :data:`PARALLEL_MIN_BALLS_OMP`),
         N >= 2000 with the other layers. Both give bitwise the same result.
+
+    Returns
+    -------
+    MillResult
+        The recorded run (``engine = "embedded"``): drum forces [N], torques
+        [N·m], snapshots, drop heights.
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    37 balls (F_r = 2 %) settle for 0.5 s, then 0.1 s is recorded at 1 kHz
+    (the first call in a process compiles or loads the numba kernels). On
+    average the drum carries the charge's weight m g along -y:
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> r = run_embedded(scene, RunSettings(duration=0.1, settle_time=0.5, warmup=0.0,
+    ...                                     output_rate=1000.0))
+    >>> r.n_balls, r.force_shell.shape
+    (37, (100, 3))
+    >>> round(float(-r.force_y.mean() / (scene.charge_mass * scene.gravity)), 1)
+    1.0
     """
     t_wall = time.perf_counter()
     mesh = liner_mesh(scene)  # validates an imported mesh before any work

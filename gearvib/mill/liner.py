@@ -39,6 +39,15 @@ class TriangleMesh:
         Vertex coordinates [m] in the drum frame (axis z).
     triangles : ndarray of int64, shape (n_t, 3)
         Vertex indices of each triangle.
+
+    Examples
+    --------
+    A single triangle, with its three boundary edges (an open surface):
+
+    >>> import numpy as np
+    >>> m = TriangleMesh(np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2]]))
+    >>> m.n_triangles, len(m.boundary_edges()[0])
+    (1, 3)
     """
 
     vertices: np.ndarray
@@ -133,21 +142,75 @@ def _extrude(profile: np.ndarray, length: float) -> TriangleMesh:
 
 
 def smooth_cylinder(radius: float, length: float, n_segments: int = 120) -> TriangleMesh:
-    """A faceted cylinder, axis z, from z = 0 to ``length`` [m], vertices on ``radius`` [m]."""
+    """A faceted cylinder, axis z, from z = 0 to ``length``, vertices on ``radius``.
+
+    Parameters
+    ----------
+    radius : float
+        Radius of the vertices [m].
+    length : float
+        Axial length [m].
+    n_segments : int
+        Facets around the circle [-].
+
+    Returns
+    -------
+    TriangleMesh
+        Two triangles per facet, closed around the axis.
+
+    Examples
+    --------
+    The paper's shell, D = 0.8 m, L = 0.4 m, closed except in the end planes:
+
+    >>> m = smooth_cylinder(0.4, 0.4, 120)
+    >>> m.n_triangles, m.closedness_problem(0.0, 0.4)
+    (240, '')
+    >>> round(m.inner_radius(), 5)   # 0.4 cos(pi / 120): the facets' mid-lines
+    0.39986
+    """
     a = 2.0 * math.pi * np.arange(n_segments) / n_segments
     return _extrude(np.stack([radius * np.cos(a), radius * np.sin(a)], axis=1), length)
 
 
 def lifter_profile(radius: float, n_lifters: int, height: float, width: float,
                    n_segments: int = 120, face_angle: float = 0.0) -> np.ndarray:
-    """Cross-section of a shell with lifter bars, counter-clockwise, (n, 2) [m].
+    """Cross-section of a shell with lifter bars, counter-clockwise.
 
-    Bar k is centred on the angle 2πk/N from +x; its top, ``width`` [m] wide,
-    lies ``height`` [m] inside the shell of ``radius`` [m]. With
-    ``face_angle = 0`` [deg] its sides are parallel to that radius (a
-    rectangular bar); otherwise each side leans out by ``face_angle`` from it
-    down to the shell (a trapezoid). The shell arcs between bars are split into segments
-    of at most 2π/``n_segments``.
+    Bar k is centred on the angle 2πk/N from +x; its top, ``width`` wide,
+    lies ``height`` inside the shell of ``radius``. With ``face_angle = 0``
+    its sides are parallel to that radius (a rectangular bar); otherwise
+    each side leans out by ``face_angle`` from it down to the shell (a
+    trapezoid). The shell arcs between bars are split into segments of at
+    most 2π/``n_segments``.
+
+    Parameters
+    ----------
+    radius : float
+        Shell radius [m].
+    n_lifters : int
+        Number of bars N [-].
+    height : float
+        Radial height of a bar [m].
+    width : float
+        Width of a bar's top [m].
+    n_segments : int
+        Segments of the full circle [-].
+    face_angle : float
+        Lean of each bar face from the radius [deg].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n, 2) profile points [m].
+
+    Examples
+    --------
+    The bar tops lie at radius - height:
+
+    >>> import numpy as np
+    >>> p = lifter_profile(0.4, 8, 0.025, 0.025)
+    >>> round(float(np.hypot(p[:, 0], p[:, 1]).min()), 4)
+    0.375
     """
     hw = 0.5 * width
     # a face runs from the top corner (R - h, hw) at the face angle from the radial
@@ -181,13 +244,73 @@ def lifter_profile(radius: float, n_lifters: int, height: float, width: float,
 
 def lifter_liner(radius: float, length: float, n_lifters: int, height: float, width: float,
                  n_segments: int = 120, face_angle: float = 0.0) -> TriangleMesh:
-    """Shell with ``n_lifters`` bars (see :func:`lifter_profile`) [m], face angle [deg]."""
+    """Shell with ``n_lifters`` bars (see :func:`lifter_profile`), extruded along z.
+
+    Parameters
+    ----------
+    radius : float
+        Shell radius [m].
+    length : float
+        Axial length [m].
+    n_lifters : int
+        Number of bars [-].
+    height : float
+        Radial height of a bar [m].
+    width : float
+        Width of a bar's top [m].
+    n_segments : int
+        Segments of the full circle [-].
+    face_angle : float
+        Lean of each bar face from the radius [deg].
+
+    Returns
+    -------
+    TriangleMesh
+        The liner surface, drum frame [m].
+
+    Examples
+    --------
+    >>> m = lifter_liner(0.4, 0.4, 24, 0.025, 0.025, face_angle=60.0)
+    >>> m.closedness_problem(0.0, 0.4), round(m.inner_radius(), 4)
+    ('', 0.375)
+    """
     return _extrude(lifter_profile(radius, n_lifters, height, width, n_segments, face_angle),
                     length)
 
 
 def load_mesh(path: str | Path) -> TriangleMesh:
-    """Read a triangle surface (STL, Gmsh .msh, ...) with meshio; coordinates in m."""
+    """Read a triangle surface (STL, Gmsh .msh, ...) with meshio; coordinates in m.
+
+    Duplicate vertices (STL stores each triangle's corners separately) are
+    merged.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The mesh file.
+
+    Returns
+    -------
+    TriangleMesh
+        Its triangles.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        Missing or unreadable file, or no triangle cells (names
+        ``liner.mesh_file``).
+
+    Examples
+    --------
+    A round trip through STL keeps the triangles:
+
+    >>> import tempfile, pathlib
+    >>> m = smooth_cylinder(0.4, 0.4, 24)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     back = load_mesh(m.save(pathlib.Path(d) / "shell.stl"))
+    >>> back.n_triangles, len(back.vertices)
+    (48, 48)
+    """
     import meshio
 
     p = Path(path)
@@ -214,8 +337,27 @@ def load_mesh(path: str | Path) -> TriangleMesh:
 def liner_mesh(scene) -> TriangleMesh:
     """The shell mesh of a :class:`~gearvib.mill.scene.MillScene` (drum frame, m).
 
-    Raises :class:`~gearvib.errors.ParameterError` for an imported mesh that
-    is not closed around the drum.
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        Its drum and liner description.
+
+    Returns
+    -------
+    TriangleMesh
+        The generated (smooth, lifters) or imported (mesh) liner.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        For an imported mesh that is not closed around the drum.
+
+    Examples
+    --------
+    >>> from gearvib.mill.scene import MillScene
+    >>> m = liner_mesh(MillScene())
+    >>> round(float(m.vertices[:, 2].max()), 3)   # spans the drum length L [m]
+    0.4
     """
     lin, drum = scene.liner, scene.drum
     if lin.kind == "smooth":

@@ -37,6 +37,38 @@ CASES = (
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the paper's mill cases (:data:`CASES`), print the table, write the pictures.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (``--out`` folder, ``--duration`` recorded
+        time [s], ...); default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status (0).
+
+    Examples
+    --------
+    The full run takes minutes (17 DEM runs); its options:
+
+    >>> try:
+    ...     main(["--help"])
+    ... except SystemExit as exc:
+    ...     print("exit", exc.code)
+    usage: ...
+    --duration DURATION  recorded time [s]
+    ...
+    exit 0
+    """
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", default="docs/figures", help="folder of the pictures")
+    ap.add_argument("--duration", type=float, default=2.0, help="recorded time [s]")
+    ap.add_argument("--only", default="", help="comma-separated case ids")
+    args = ap.parse_args(argv)  # before the heavy imports: --help stays fast
+
     import matplotlib
 
     matplotlib.use("Agg")
@@ -46,11 +78,6 @@ def main(argv: list[str] | None = None) -> int:
     from gearvib.mill import MillScene, OperatingPoint, RunSettings, run_mill
     from gearvib.mill.power import bond_power, morrell_power
 
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--out", default="docs/figures", help="folder of the pictures")
-    ap.add_argument("--duration", type=float, default=2.0, help="recorded time [s]")
-    ap.add_argument("--only", default="", help="comma-separated case ids")
-    args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     only = {c for c in args.only.split(",") if c}

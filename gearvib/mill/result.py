@@ -128,6 +128,27 @@ class MillResult:
         last step of each interval [-] (empty if the engine does not report it).
     meta : dict
         Provenance and engine details (threads, versions, logs).
+
+    Examples
+    --------
+    A synthetic record (no DEM run): a constant 100 N downward shell force
+    and a 20 N·m resisting torque at ω = 3 rad/s:
+
+    >>> import numpy as np
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> n = 10
+    >>> f = np.tile([0.0, -100.0, 0.0], (n, 1))
+    >>> r = MillResult(MillScene(), RunSettings(duration=0.001), "embedded", np.arange(n) * 1e-4,
+    ...                f, np.zeros((n, 3)), np.full(n, -20.0), np.zeros(n), np.zeros(n, int),
+    ...                np.zeros(n))
+    >>> float(r.force_y.mean()), float(r.torque.mean())
+    (-100.0, -20.0)
+    >>> MillResult(MillScene(), RunSettings(), "embedded", np.zeros(3), np.zeros((2, 3)),
+    ...            np.zeros((3, 3)), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid force_shell = 'shape (2, 3)': must be (3, 3)
     """
 
     scene: MillScene

@@ -98,6 +98,13 @@ class YadeInstallation:
         The ``yade`` launcher script (``/usr/bin/yade``), if present.
     version : str
         ``yade.config.revision`` (e.g. ``"2023.02a"``), or ``""`` when not probed.
+
+    Examples
+    --------
+    >>> inst = YadeInstallation("/usr/bin/python3", "/usr/lib/x86_64-linux-gnu/yade/py",
+    ...                         "/usr/bin/yade", "2023.02a")
+    >>> inst.version
+    '2023.02a'
     """
 
     python: str
@@ -166,12 +173,46 @@ def find_yade(probe: bool = True) -> YadeInstallation | None:
     ``probe`` (default) it also checks that ``import yade`` works there
     (one ≈ 1.5 s subprocess, cached per process). The tests use it for their
     skip decision.
+
+    Parameters
+    ----------
+    probe : bool
+        Check that ``import yade`` works (else only look for the files).
+
+    Returns
+    -------
+    YadeInstallation or None
+        The first usable installation.
+
+    Examples
+    --------
+    Works with or without Yade installed (``None`` without):
+
+    >>> inst = find_yade(probe=False)
+    >>> inst is None or inst.python.endswith(("python3", "python3.11", "python3.12"))
+    True
     """
     return _find(probe)[0]
 
 
 def yade_unavailable_reason(probe: bool = True) -> str:
-    """Why :func:`find_yade` found nothing (``""`` when Yade is usable)."""
+    """Why :func:`find_yade` found nothing (``""`` when Yade is usable).
+
+    Parameters
+    ----------
+    probe : bool
+        As :func:`find_yade`.
+
+    Returns
+    -------
+    str
+        The reason, or ``""``.
+
+    Examples
+    --------
+    >>> (yade_unavailable_reason(probe=False) == "") == (find_yade(probe=False) is not None)
+    True
+    """
     return _find(probe)[1]
 
 
@@ -198,8 +239,28 @@ def _find(probe: bool) -> tuple[YadeInstallation | None, str]:
 
 
 def require_yade() -> YadeInstallation:
-    """:func:`find_yade`, or :class:`~gearvib.errors.EngineError` naming
-    ``apt-get install yade``."""
+    """:func:`find_yade`, or :class:`~gearvib.errors.EngineError` naming ``apt-get install yade``.
+
+    Returns
+    -------
+    YadeInstallation
+        The usable installation (probed).
+
+    Raises
+    ------
+    gearvib.errors.EngineError
+        When none is usable; the message says how to install it.
+
+    Examples
+    --------
+    >>> from gearvib.errors import EngineError
+    >>> try:
+    ...     ok = isinstance(require_yade(), YadeInstallation)
+    ... except EngineError as exc:
+    ...     ok = "apt-get install yade" in str(exc)
+    >>> ok
+    True
+    """
     inst = find_yade()
     if inst is None:
         raise EngineError(f"Yade not found ({yade_unavailable_reason()}): {INSTALL_HINT}")
@@ -215,7 +276,34 @@ def clamped_restitution(zeta: float) -> float:
     The overlap of a normal impact obeys ``δ'' + 2ζω₀δ' + ω₀²δ = 0``; when the
     force ``k δ + c δ'`` may not pull (Yade's ``Law2_ScGeom_ViscElPhys_Basic``)
     the ball leaves when ``δ'' = 0``, at ``ω_d t* = π − atan2(2ζ√(1−ζ²), 1 − 2ζ²)``
-    (before δ is back to 0), with ``e = −δ'(t*)/δ'(0)``. ζ in [0, 1).
+    (before δ is back to 0), with ``e = −δ'(t*)/δ'(0)``.
+
+    Parameters
+    ----------
+    zeta : float
+        Damping ratio ζ, in [0, 1) [-].
+
+    Returns
+    -------
+    float
+        Coefficient of restitution e [-].
+
+    References
+    ----------
+    .. [1] T. Schwager and T. Pöschel, "Coefficient of restitution and linear-
+       dashpot model revisited", *Granular Matter* 9 (2007) 465-469,
+       doi:10.1007/s10035-007-0065-z.
+
+    Examples
+    --------
+    Undamped: elastic. With damping the clamped law restitutes more than the
+    unclamped exp(−ζπ/√(1−ζ²)):
+
+    >>> clamped_restitution(0.0)
+    1.0
+    >>> import math
+    >>> clamped_restitution(0.1) > math.exp(-0.1 * math.pi / math.sqrt(1 - 0.01))
+    True
     """
     z = check_range("zeta", zeta, 0.0, 1.0, high_inclusive=False)
     if z == 0.0:
@@ -227,10 +315,29 @@ def clamped_restitution(zeta: float) -> float:
 
 
 def clamped_damping_ratio(restitution: float) -> float:
-    """ζ for which :func:`clamped_restitution` gives ``restitution`` e in (0, 1] [-].
+    """ζ for which :func:`clamped_restitution` gives ``restitution`` e.
 
-    Solved by bisection (e is monotone in ζ). For e = 0.75 it is 0.0972,
-    against 0.0912 for the unclamped law (``contact.damping_ratio``).
+    Solved by bisection (e is monotone in ζ).
+
+    Parameters
+    ----------
+    restitution : float
+        Coefficient of restitution e, in (0, 1] [-].
+
+    Returns
+    -------
+    float
+        Damping ratio ζ [-].
+
+    Examples
+    --------
+    For e = 0.75: 0.0972, against 0.0912 for the unclamped law
+    (:func:`gearvib.mill.contact.damping_ratio`):
+
+    >>> round(clamped_damping_ratio(0.75), 4)
+    0.0972
+    >>> round(clamped_restitution(clamped_damping_ratio(0.75)), 9)
+    0.75
     """
     e = check_range("restitution", restitution, 0.0, 1.0, low_inclusive=False)
     if e == 1.0:
@@ -259,6 +366,33 @@ def yade_contact_parameters(scene: MillScene) -> dict[str, dict[str, float]]:
     driver script turns these into the two ``ViscElMat`` (each ball carries
     twice the ball–ball value, the drum the series partner of the ball–drum
     value).
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene (material, ball mass).
+
+    Returns
+    -------
+    dict
+        Per pair ``kn`` [N/m], ``ks`` [N/m], ``cn`` [N·s/m], ``cs`` [N·s/m], ``mu`` [-].
+
+    References
+    ----------
+    .. [1] V. Šmilauer et al., *Yade Documentation*, 3rd ed., The Yade
+       Project, 2021, doi:10.5281/zenodo.5705394.
+
+    Examples
+    --------
+    >>> import math
+    >>> from gearvib.mill.scene import MillScene
+    >>> s = MillScene()
+    >>> c = yade_contact_parameters(s)
+    >>> c["ball_ball"]["kn"], c["ball_wall"]["mu"]
+    (1000000.0, 0.3)
+    >>> zc = clamped_damping_ratio(0.75)
+    >>> math.isclose(c["ball_wall"]["cn"], 2 * zc * math.sqrt(1e6 * s.ball_mass))  # m_eff = m
+    True
     """
     from gearvib.mill.contact import damping_coefficient
 
@@ -283,9 +417,39 @@ def yade_materials(contacts: dict[str, dict[str, float]]) -> dict[str, dict[str,
     """The two ``ViscElMat`` constants that combine (in series) into ``contacts``.
 
     Mirrors the driver script: ``balls`` = 2 × ball–ball value; ``drum`` = x
-    with 1/(1/balls + 1/x) = ball–drum value. Raises ParameterError when a
-    ball–drum constant is not below twice the ball–ball one (or μ_wall > μ_ball:
-    Yade takes the smaller friction angle of the two materials).
+    with 1/(1/balls + 1/x) = ball–drum value.
+
+    Parameters
+    ----------
+    contacts : dict
+        :func:`yade_contact_parameters`.
+
+    Returns
+    -------
+    dict
+        ``{"balls": {...}, "drum": {...}}`` with the same keys and units.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        When a ball–drum constant is not below twice the ball–ball one (or
+        μ_wall > μ_ball: Yade takes the smaller friction angle of the two
+        materials).
+
+    References
+    ----------
+    .. [1] V. Šmilauer et al., *Yade Documentation*, 3rd ed., The Yade
+       Project, 2021, doi:10.5281/zenodo.5705394.
+
+    Examples
+    --------
+    Two springs of 2 k in series give k (ball–ball); the drum's x makes the
+    ball–drum pair k too, so x = 2 k:
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> m = yade_materials(yade_contact_parameters(MillScene()))
+    >>> m["balls"]["kn"], m["drum"]["kn"]
+    (2000000.0, 2000000.0)
     """
     bb, bw = contacts["ball_ball"], contacts["ball_wall"]
     balls = {k: 2.0 * bb[k] for k in ("kn", "cn", "ks", "cs")}
@@ -338,11 +502,38 @@ def yade_input(scene: MillScene, settings: RunSettings, *, probe_rate: float = P
 
     Same liner mesh (drum frame = lab frame at angle 0), same initial ball
     centres (seed ``settings.seed``), same time step and phases as the
-    embedded engine. ``dt`` [s] overrides the time step (it must divide the
-    output interval); ``probe_rate`` [Hz] is the rate of the contact probe;
-    ``dedupe_rate`` [Hz] that of the one-contact-per-surface-patch pass
-    (default: the output rate, i.e. once per output sample; ``inf`` = every
-    step).
+    embedded engine.
+
+    Parameters
+    ----------
+    scene : gearvib.mill.scene.MillScene
+        The scene.
+    settings : gearvib.mill.settings.RunSettings
+        The run settings.
+    probe_rate : float
+        Rate of the contact probe [Hz].
+    dt : float, optional
+        Time step override [s] (it must divide the output interval).
+    dedupe_rate : float, optional
+        Rate of the one-contact-per-surface-patch pass [Hz] (default: the
+        output rate, i.e. once per output sample; ``inf`` = every step).
+
+    Returns
+    -------
+    arrays : dict of numpy.ndarray
+        Liner vertices/faces [m], end planes [m], ball centres and radii [m].
+    params : dict
+        Material constants, ω [rad/s], dt [s], step counts of each phase.
+
+    Examples
+    --------
+    No Yade needed to build the input:
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> arrays, params = yade_input(MillScene(), RunSettings(duration=0.1, output_rate=1000.0))
+    >>> arrays["ball_pos"].shape, params["n_samples"]
+    ((553, 3), 100)
     """
     from gearvib.mill.liner import liner_mesh
     from gearvib.mill.packing import initial_packing
@@ -394,7 +585,18 @@ def yade_input(scene: MillScene, settings: RunSettings, *, probe_rate: float = P
 # running
 # ---------------------------------------------------------------------------
 def script_source() -> str:
-    """The text of the driver script (:mod:`gearvib.mill.yade_script`)."""
+    """The text of the driver script (:mod:`gearvib.mill.yade_script`).
+
+    Returns
+    -------
+    str
+        Python source run inside Yade.
+
+    Examples
+    --------
+    >>> "def main(argv)" in script_source()
+    True
+    """
     return Path(__file__).with_name(SCRIPT_NAME).read_text()
 
 
@@ -433,6 +635,49 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
     success, failure, timeout, a killed Yade or an interrupt — unless
     ``keep_workdir``; a ``workdir`` given is kept. Raises EngineError (with
     the log's tail) when Yade fails, times out or writes no result.
+
+    Parameters
+    ----------
+    arrays, params : dict
+        As :func:`yade_input` returns them.
+    threads : int
+        OpenMP threads of Yade [-].
+    timeout : float, optional
+        Wall-clock limit of the Yade process [s].
+    workdir : str or path-like, optional
+        Run directory (kept); default a temporary one.
+    launcher : str
+        ``"python"`` or ``"yade"``.
+    progress : callable, bool or None
+        Progress sink (fraction done 0..1), a tqdm bar (``True``/``None``) or none.
+    log_path : str or path-like, optional
+        Where to copy Yade's log.
+    keep_workdir : bool
+        Keep the temporary run directory.
+
+    Returns
+    -------
+    out : dict of numpy.ndarray
+        The script's output arrays (forces [N], torques [N·m], snapshots).
+    info : dict
+        Command, Yade version, threads, log.
+
+    References
+    ----------
+    .. [1] V. Šmilauer et al., *Yade Documentation*, 3rd ed., The Yade
+       Project, 2021, doi:10.5281/zenodo.5705394.
+
+    Examples
+    --------
+    Needs Yade installed (``apt-get install yade``), hence skipped here:
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> arrays, params = yade_input(MillScene.from_operating_point(fill=0.02),
+    ...                             RunSettings(duration=0.01, settle_time=0.01, warmup=0.0))
+    >>> out, info = run_yade_raw(arrays, params)  # doctest: +SKIP
+    >>> out["shell_force"].shape  # doctest: +SKIP
+    (100, 3)
     """
     threads = check_int("threads", threads, 1, 4096)
     if timeout is not None:
@@ -603,6 +848,27 @@ def run_yade(scene: MillScene | None = None, settings: RunSettings | None = None
     EngineError
         Yade missing (the message names ``apt-get install yade``), failing,
         or running past ``timeout``.
+
+    Returns
+    -------
+    MillResult
+        The recorded run (``engine = "yade"``).
+
+    References
+    ----------
+    .. [1] V. Šmilauer et al., *Yade Documentation*, 3rd ed., The Yade
+       Project, 2021, doi:10.5281/zenodo.5705394.
+
+    Examples
+    --------
+    Needs Yade installed (``apt-get install yade``), hence skipped here:
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> from gearvib.mill.settings import RunSettings
+    >>> r = run_yade(MillScene.from_operating_point(fill=0.02),  # doctest: +SKIP
+    ...              RunSettings(duration=0.01, settle_time=0.01, warmup=0.0))
+    >>> r.n_balls, r.force_shell.shape  # doctest: +SKIP
+    (37, (100, 3))
     """
     scene = MillScene() if scene is None else scene
     settings = RunSettings() if settings is None else settings

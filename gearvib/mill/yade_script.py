@@ -82,6 +82,39 @@ def _series_partner(target, own):
 
 
 def main(argv):
+    """Run one mill simulation inside Yade: read the inputs, integrate, write the outputs.
+
+    Started by :func:`gearvib.mill.yade.run_yade_raw` as
+    ``python3 yade_script.py input.npz params.json output.npz`` with Yade's
+    package on the path.
+
+    Parameters
+    ----------
+    argv : list of str
+        ``[script, input.npz, params.json, output.npz]``: the arrays and
+        parameters of :func:`gearvib.mill.yade.yade_input`, and the output file
+        (forces [N], torques [N·m], snapshots [m, m/s]).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 2 on a usage error.
+
+    References
+    ----------
+    .. [1] V. Šmilauer et al., *Yade Documentation*, 3rd ed., The Yade
+       Project, 2021, doi:10.5281/zenodo.5705394.
+
+    Examples
+    --------
+    A wrong argument count is refused before Yade is imported:
+
+    >>> import contextlib, io
+    >>> with contextlib.redirect_stderr(io.StringIO()) as err:
+    ...     status = main(["yade_script.py"])
+    >>> status, err.getvalue().split(":")[0]
+    (2, 'usage')
+    """
     if len(argv) != 4:
         sys.stderr.write("usage: yade_script.py input.npz params.json output.npz\n")
         return 2
