@@ -45,7 +45,9 @@ from gearvib.errors import check_range
 
 
 def bond_power_per_tonne(diameter: float, fill: float, speed_fraction: float) -> float:
-    """Bond's ball-mill power per tonne of balls kW_b = 4.879 D^0.3 (3.2 − 3 V_p) φ (1 − 0.1 / 2^(9 − 10 φ)).
+    """Bond's ball-mill power per tonne of balls.
+
+    kW_b = 4.879 D^0.3 (3.2 − 3 V_p) φ (1 − 0.1 / 2^(9 − 10 φ)).
 
     Parameters
     ----------
