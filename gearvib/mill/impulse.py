@@ -142,8 +142,8 @@ def impulsive_statistics(force_x: Any, force_y: Any, rate: float,
 def result_impulsive_statistics(result) -> dict[str, float]:
     """:func:`impulsive_statistics` of a mill run's total drum force.
 
-    The run is a :class:`~gearvib.mill.result.MillResult`; the total force is shell + end walls, at the result's
-    ``settings.output_rate`` [Hz].
+    The run is a :class:`~gearvib.mill.result.MillResult`; the total force
+    is shell + end walls, at the result's ``settings.output_rate`` [Hz].
 
     Parameters
     ----------
