@@ -44,8 +44,7 @@ def critical_speed_rpm(d_m: float) -> float:
     References
     ----------
     .. [1] B. A. Wills and J. A. Finch, *Wills' Mineral Processing
-       Technology*, 8th ed., Butterworth-Heinemann, 2016, §7.3,
-       doi:10.1016/C2010-0-65478-2.
+       Technology*, 8th ed., Butterworth-Heinemann, 2016, §7.3.
 
     Examples
     --------
@@ -103,7 +102,7 @@ def critical_speed_rad_s(drum_diameter: float, ball_diameter: float = 0.0) -> fl
     References
     ----------
     .. [1] B. A. Wills and J. A. Finch, *Wills' Mineral Processing
-       Technology*, 8th ed., 2016, §7.3, doi:10.1016/C2010-0-65478-2.
+       Technology*, 8th ed., Butterworth-Heinemann, 2016, §7.3.
 
     Examples
     --------

@@ -33,7 +33,7 @@ def closest_point_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     References
     ----------
     .. [1] C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann, 2005,
-       §5.1.5, doi:10.1201/b14581.
+       §5.1.5.
 
     Examples
     --------

@@ -50,6 +50,28 @@ def crack_degradation(
         N, harmonics kept by the Fourier models.
     phase : float
         Fraction of a revolution [0, 1) at which the cracked tooth enters mesh.
+
+    Returns
+    -------
+    numpy.ndarray
+        D(t) [-], the fraction of the mesh stiffness lost.
+
+    References
+    ----------
+    .. [1] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    The pulse: depth δ while the cracked tooth of a 66-tooth gear meshes,
+    1/66 of each revolution:
+
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 1.0, 1e-5)
+    >>> d = crack_degradation(t, 0.2, 10.0, 66)
+    >>> float(d.max()), round(float(np.mean(d > 0) * 66), 2)
+    (0.2, 1.0)
     """
     if not (0.0 <= severity < 1.0) or not np.isfinite(severity):
         raise ParameterError("crack", severity, "must be a finite number in [0, 1)")
@@ -87,10 +109,44 @@ def crack_degradation_average(
     terms: int = 100,
     phase: float = 0.0,
 ) -> np.ndarray:
-    """Exact mean of :func:`crack_degradation` over [t - w/2, t + w/2] [-].
+    """Exact mean of :func:`crack_degradation` over [t - w/2, t + w/2].
 
     Pulse: from its integral P(v) = δ (⌊v⌋ α + min(frac v, α)), v = f_i t - phase.
-    Fourier models: harmonic n scaled by sinc(n f_i w). ``window`` w [s].
+    Fourier models: harmonic n scaled by sinc(n f_i w).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Window centres [s].
+    window : float
+        Window length w [s] (e.g. the output sample interval).
+    severity : float
+        δ in [0, 1) [-].
+    rotation_frequency : float
+        f_i of the cracked gear [Hz].
+    teeth : int
+        Z_i of the cracked gear [-].
+    model : str
+        As :func:`crack_degradation`.
+    terms : int
+        Harmonics of the Fourier models [-].
+    phase : float
+        Fraction of a revolution at which the cracked tooth enters mesh [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Window means of D [-].
+
+    Examples
+    --------
+    Over whole revolutions the mean is α δ = δ / Z exactly:
+
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 1.0, 1e-4) + 0.5e-4
+    >>> m = crack_degradation_average(t, 1e-4, 0.2, 10.0, 66)
+    >>> round(float(m.mean()), 12) == round(0.2 / 66, 12)
+    True
     """
     t = np.asarray(t, dtype=float)
     if window <= 0.0 or severity == 0.0:
@@ -134,7 +190,30 @@ def eccentricity_error(
 
     e(t) = e sin(2π f_rot t + φ): the pitch point of a gear whose centre is
     off its axis by e moves by e sin(...) along the line of action once per
-    revolution (§4.2, default e = 1 µm). ``phase`` φ in rad.
+    revolution (§4.2, default e = 1 µm).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times [s].
+    eccentricity : float
+        Eccentricity e [m].
+    rotation_frequency : float
+        f_rot of the eccentric gear [Hz].
+    phase : float
+        φ [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        e(t) [m].
+
+    Examples
+    --------
+    A quarter revolution after t = 0 the error peaks at e:
+
+    >>> eccentricity_error([0.0, 0.025], 1e-6, 10.0).round(12)
+    array([0.e+00, 1.e-06])
     """
     if not (np.isfinite(eccentricity) and eccentricity >= 0.0):
         raise ParameterError("eccentricity", eccentricity, "must be a finite number >= 0 m")

@@ -34,6 +34,26 @@ def load_matrix(model: GearboxModel) -> np.ndarray:
 
     The last column is σ: a transmission error e(t) loads the mesh with the
     force k(t) e(t) along σ.
+
+    Parameters
+    ----------
+    model : GearboxModel
+        The assembled model (node numbers, σ).
+
+    Returns
+    -------
+    numpy.ndarray
+        B, shape (n_dof, 5): unit torque [N·m] / force [N] to DOF loads.
+
+    Examples
+    --------
+
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> model = assemble(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> B = load_matrix(model)
+    >>> B.shape, float(B[:, 0].sum()), float(B[:, 2].sum())   # unit torque, unit force
+    ((40, 5), 1.0, 1.0)
     """
     B = np.zeros((model.n_dof, len(LOAD_COLUMNS)))
     B[model.dof(model.motor_node, "theta"), 0] = 1.0
@@ -45,16 +65,63 @@ def load_matrix(model: GearboxModel) -> np.ndarray:
 
 
 def elastic_projection(model: GearboxModel, B: np.ndarray) -> np.ndarray:
-    """B - M φ_r φ_rᵀ B: remove what would accelerate the rigid-body rotation."""
+    """B - M φ_r φ_rᵀ B: remove what would accelerate the rigid-body rotation.
+
+    Parameters
+    ----------
+    model : GearboxModel
+        Its mass matrix M and mass-normalised rigid mode φ_r.
+    B : numpy.ndarray
+        Load matrix, shape (n_dof, k).
+
+    Returns
+    -------
+    numpy.ndarray
+        The projected loads, orthogonal to φ_r.
+
+    Examples
+    --------
+
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> model = assemble(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> import numpy as np
+    >>> P = elastic_projection(model, load_matrix(model))
+    >>> bool(np.abs(model.rigid_mode @ P).max() < 1e-12)
+    True
+    """
     phi = model.rigid_mode
     return B - np.outer(model.mass @ phi, phi @ B)
 
 
 def motor_torque(model: GearboxModel, resistive: float) -> float:
-    """Motor torque C_M [N·m] that balances the resistive torque C_R [N·m].
+    """Motor torque C_M that balances the resistive torque C_R.
 
     From the virtual power of the rigid-body rotation φ_r:
     C_M φ_r(θ_motor) + C_R φ_r(θ_mill) = 0.
+
+    Parameters
+    ----------
+    model : GearboxModel
+        The assembled model.
+    resistive : float
+        C_R [N·m].
+
+    Returns
+    -------
+    float
+        C_M [N·m].
+
+    Examples
+    --------
+    The gear ratio R_b1 / R_b2 = 66 / 59 (the input gear is the larger one):
+
+
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> model = assemble(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> round(motor_torque(model, 50.0), 4), round(50.0 * 66 / 59, 4)
+    (55.9322, 55.9322)
     """
     phi = model.rigid_mode
     return float(-resistive * phi[model.dof(model.mill_node, "theta")]
@@ -77,6 +144,33 @@ def mill_series(
     then held). Beyond: ``policy`` ``"error"`` raises, ``"tile"`` repeats the
     record periodically (period = span + one sample interval), ``"zero"``
     gives zero force and torque.
+
+    Parameters
+    ----------
+    mill : gearvib.io.MillForces
+        The record (times [s], forces [N], torque [N·m]).
+    t : numpy.ndarray
+        Gearbox times [s].
+    policy : str
+        ``"error"``, ``"tile"`` or ``"zero"`` beyond the record.
+
+    Returns
+    -------
+    force_x, force_y : numpy.ndarray
+        [N] at ``t``.
+    torque : numpy.ndarray
+        [N·m] at ``t``.
+
+    Examples
+    --------
+    Samples of a 10 kHz record sit at their interval midpoints:
+
+    >>> import numpy as np
+    >>> from gearvib.io import MillForces
+    >>> rec = MillForces(np.arange(4) * 1e-4, [1.0, 2.0, 3.0, 4.0], np.zeros(4), -np.ones(4))
+    >>> fx, fy, tq = mill_series(rec, np.array([0.0, 0.5e-4, 1.0e-4, 1.5e-4]))
+    >>> fx
+    array([1. , 1. , 1.5, 2. ])
     """
     t = np.asarray(t, dtype=float)
     rt = mill.time - mill.time[0]
