@@ -45,6 +45,13 @@ class NewmarkResult:
     displacement, velocity, acceleration : ndarray (n_rec, n)
         x [m, rad], ẋ [m/s, rad/s], ẍ [m/s², rad/s²] at the recorded steps
         (velocity is ``None`` unless requested).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = NewmarkResult(np.zeros((3, 2)), None, np.zeros((3, 2)))
+    >>> r.displacement.shape, r.velocity is None
+    ((3, 2), True)
     """
 
     displacement: np.ndarray
@@ -53,7 +60,34 @@ class NewmarkResult:
 
 
 def newmark_constants(dt: float, gamma: float = 0.5, beta: float = 0.25) -> tuple[float, ...]:
-    """(a0 … a5) of Newmark's scheme for step ``dt`` [s] (Bathe, Table 9.3)."""
+    """(a0 … a5) of Newmark's scheme for step ``dt`` [s] (Bathe, Table 9.3).
+
+    Parameters
+    ----------
+    dt : float
+        Time step [s].
+    gamma, beta : float
+        Newmark parameters γ, β [-].
+
+    Returns
+    -------
+    tuple of float
+        a0 = 1/(β dt²) [1/s²], a1 = γ/(β dt) [1/s], a2 = 1/(β dt) [1/s],
+        a3 = 1/(2β) - 1 [-], a4 = γ/β - 1 [-], a5 = dt/2 (γ/β - 2) [s].
+
+    References
+    ----------
+    .. [1] N. M. Newmark, "A method of computation for structural dynamics",
+       *J. Eng. Mech. Div. (ASCE)* 85 (1959) 67-94, doi:10.1061/JMCEA3.0000098.
+    .. [2] K.-J. Bathe, *Finite Element Procedures*, Prentice Hall, 1996, §9.2.4.
+
+    Examples
+    --------
+    Average acceleration (γ = 1/2, β = 1/4) at dt = 1 ms:
+
+    >>> newmark_constants(1e-3)
+    (4000000.0, 2000.0, 4000.0, 1.0, 1.0, 0.0)
+    """
     a0 = 1.0 / (beta * dt * dt)
     a1 = gamma / (beta * dt)
     a2 = 1.0 / (beta * dt)
@@ -139,7 +173,37 @@ def _check_system(M, C, K, B, loads, sigma, dk, x0, v0):
 
 
 def initial_acceleration(M, C, K, B, load0, x0, v0, sigma=None, dk0=0.0) -> np.ndarray:
-    """ẍ_0 from the equation of motion at t_0: M ẍ = B u - C ẋ - (K + Δk σσᵀ) x."""
+    """ẍ_0 from the equation of motion at t_0: M ẍ = B u - C ẋ - (K + Δk σσᵀ) x.
+
+    Parameters
+    ----------
+    M, C, K : numpy.ndarray
+        (n, n) mass [kg], damping [N·s/m], stiffness [N/m].
+    B : numpy.ndarray
+        (n, m) load distribution.
+    load0 : numpy.ndarray
+        (m,) load amplitudes at t_0 [N, N·m].
+    x0, v0 : numpy.ndarray
+        (n,) displacement [m] and velocity [m/s] at t_0.
+    sigma : numpy.ndarray, optional
+        (n,) geometric vector of the rank-one stiffness change.
+    dk0 : float
+        Stiffness change at t_0 [N/m].
+
+    Returns
+    -------
+    numpy.ndarray
+        ẍ_0 [m/s²].
+
+    Examples
+    --------
+    A 1 Hz oscillator released at x = 1 m: ẍ = -ω² x.
+
+    >>> import numpy as np
+    >>> M, C, K, B = np.eye(1), np.zeros((1, 1)), np.array([[(2 * np.pi) ** 2]]), np.ones((1, 1))
+    >>> initial_acceleration(M, C, K, B, np.zeros(1), np.ones(1), np.zeros(1)).round(6)
+    array([-39.478418])
+    """
     f = B @ load0 - C @ v0 - K @ x0
     if sigma is not None and dk0:
         f = f - dk0 * sigma * (sigma @ x0)
@@ -198,6 +262,29 @@ def newmark(
     n_record : int, optional
         Record only the first ``n_record`` DOF (default: all), e.g. the
         observable DOF of a model whose internal DOF come last.
+
+    Returns
+    -------
+    NewmarkResult
+        Displacement, acceleration (and velocity if requested) at the
+        recorded steps.
+
+    References
+    ----------
+    .. [1] N. M. Newmark, "A method of computation for structural dynamics",
+       *J. Eng. Mech. Div. (ASCE)* 85 (1959) 67-94, doi:10.1061/JMCEA3.0000098.
+    .. [2] K.-J. Bathe, *Finite Element Procedures*, Prentice Hall, 1996, §9.2.4.
+
+    Examples
+    --------
+    A 1 Hz undamped oscillator released at x = 1 m: after half a period it is
+    at -1, after one period back at +1 (average acceleration conserves energy):
+
+    >>> import numpy as np
+    >>> M, C, K, B = np.eye(1), np.zeros((1, 1)), np.array([[(2 * np.pi) ** 2]]), np.ones((1, 1))
+    >>> r = newmark(M, C, K, B, np.zeros((1000, 1)), 1e-3, np.ones(1), np.zeros(1))
+    >>> round(float(r.displacement[499, 0]), 4), round(float(r.displacement[-1, 0]), 4)
+    (-1.0, 1.0)
     """
     M = np.asarray(M, dtype=float)
     C = np.asarray(C, dtype=float)
@@ -267,6 +354,37 @@ def newmark_reference(
     Same equation and arguments as :func:`newmark` (plus the initial
     acceleration ``acc0``); returns (displacement, acceleration) of every
     step. The benchmark's baseline, and an independent check of the fast path.
+
+    Parameters
+    ----------
+    M, C, K, B, loads, dt, x0, v0, sigma, dk, gamma, beta
+        As :func:`newmark`.
+    acc0 : numpy.ndarray
+        Initial acceleration [m/s²] (:func:`initial_acceleration`).
+
+    Returns
+    -------
+    displacement, acceleration : numpy.ndarray
+        (n_steps, n) at every step [m], [m/s²].
+
+    References
+    ----------
+    .. [1] N. M. Newmark, "A method of computation for structural dynamics",
+       *J. Eng. Mech. Div. (ASCE)* 85 (1959) 67-94, doi:10.1061/JMCEA3.0000098.
+    .. [2] K.-J. Bathe, *Finite Element Procedures*, Prentice Hall, 1996, §9.2.4.
+
+    Examples
+    --------
+    It agrees with the compiled :func:`newmark` to rounding:
+
+    >>> import numpy as np
+    >>> M, C, K, B = np.eye(1), np.zeros((1, 1)), np.array([[(2 * np.pi) ** 2]]), np.ones((1, 1))
+    >>> x0, v0, loads = np.ones(1), np.zeros(1), np.zeros((1000, 1))
+    >>> a0 = initial_acceleration(M, C, K, B, np.zeros(1), x0, v0)
+    >>> x, a = newmark_reference(M, C, K, B, loads, 1e-3, x0, v0, a0)
+    >>> fast = newmark(M, C, K, B, loads, 1e-3, x0, v0)
+    >>> bool(np.allclose(x, fast.displacement, atol=1e-10))
+    True
     """
     n = M.shape[0]
     sigma = np.zeros(n) if sigma is None else sigma
