@@ -40,6 +40,15 @@ class ModalResult:
         Names ``node{N}_{x|y|theta}`` of the observable DOF (the first rows of ``shapes``).
     mesh_stiffness : float
         The mesh stiffness the modes were computed at [N/m].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> m = natural_frequencies(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> len(m.frequencies), m.labels[0]
+    (40, 'node1_x')
+    >>> m.descriptions[0]
+    'rigid-body rotation of the drive line (shafts turning through the mesh)'
     """
 
     frequencies: np.ndarray
@@ -100,9 +109,45 @@ def natural_frequencies(
     mesh_stiffness: float | None = None,
     model: GearboxModel | None = None,
 ) -> ModalResult:
-    """Modes of the gearbox at the mean (or given) mesh stiffness [N/m].
+    """Modes of the gearbox at the mean (or given) mesh stiffness.
 
-    Returns a :class:`ModalResult` with frequencies [Hz] and descriptions.
+    Solves the generalised eigenproblem K̄ φ = ω² M φ of the assembled model.
+
+    Parameters
+    ----------
+    params : GearboxParams, optional
+        Model parameters (default ``GearboxParams()``).
+    mesh_stiffness : float, optional
+        Mesh stiffness to use instead of the model's mean k_m [N/m].
+    model : GearboxModel, optional
+        An assembled model (then ``params`` is not used).
+
+    Returns
+    -------
+    ModalResult
+        Frequencies [Hz], mass-normalised shapes, descriptions, energy shares.
+
+    References
+    ----------
+    .. [1] M. I. Friswell, J. E. T. Penny, S. D. Garvey and A. W. Lees,
+       *Dynamics of Rotating Machines*, Cambridge University Press, 2010,
+       doi:10.1017/CBO9780511780509.
+
+    Examples
+    --------
+    One rigid-body rotation (0 Hz), then the first bending modes of the
+    shafts (on 1e8 N/m bearings) near 140 Hz:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> m = natural_frequencies(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> bool(abs(m.frequencies[0]) < 1e-3), np.round(m.frequencies[1:3], 1)
+    (True, array([139.6, 140.4]))
+    >>> from gearvib.model.assembly import assemble
+    >>> model = assemble(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    >>> phi = natural_frequencies(model=model).shapes   # mass-normalised: phi^T M phi = I
+    >>> bool(np.allclose(phi.T @ model.mass @ phi, np.eye(phi.shape[1]), atol=1e-8))
+    True
     """
     m = assemble(params) if model is None else model
     K = m.stiffness

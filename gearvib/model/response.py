@@ -36,6 +36,16 @@ class GearboxResponse:
         radii [m], torques [N·m], node positions [m], gear nodes, wall time [s].
     meta : dict
         Provenance (:func:`gearvib.io.provenance`): parameters, seed, version.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> from gearvib.model.simulate import simulate
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> r = simulate(p, duration=0.02, fs=20000.0)
+    >>> r.labels[9], r.channel("node4_x").shape, r.fs
+    ('node4_x', (400,), 20000.0)
     """
 
     time: np.ndarray

@@ -38,7 +38,32 @@ MAX_STEPS = 50_000_000
 
 
 def rotation_frequencies(model: GearboxModel, rpm: float) -> tuple[float, float]:
-    """(f_in, f_out) rotation frequencies of the input and output shafts [Hz]."""
+    """Rotation frequencies (f_in, f_out) of the input and output shafts [Hz].
+
+    Parameters
+    ----------
+    model : GearboxModel
+        The assembled model (its base radii give the ratio).
+    rpm : float
+        Input-shaft speed [rpm].
+
+    Returns
+    -------
+    f_in, f_out : float
+        [Hz]; f_out = f_in R_b1 / R_b2.
+
+    Examples
+    --------
+    500 rpm on the 66-tooth input gear drives the 59-tooth output gear faster:
+
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> f_in, f_out = rotation_frequencies(assemble(p), 500.0)
+    >>> round(f_in, 4), round(f_out, 4), round(f_in * 66 / 59, 4)
+    (8.3333, 9.322, 9.322)
+    """
     f_in = rpm / 60.0
     return f_in, f_in * model.gear_ratio
 
@@ -54,6 +79,42 @@ def resolve_crack(params: GearboxParams, crack: float = 0.0,
     For the Eqs. 9-10 crack models only δ is used (q is reported when the
     geometry gives it; ``--crack-depth`` is turned into its δ). ``load``: mesh
     force [N] of a tip-relieved stiffness.
+
+    Parameters
+    ----------
+    params : GearboxParams
+        The model (crack and mesh models, tooth geometry).
+    crack : float
+        Severity δ in [0, 1) [-].
+    crack_depth : float, optional
+        Root-crack depth q [m] instead of δ.
+    load : float, optional
+        Mesh force [N] of a tip-relieved stiffness.
+
+    Returns
+    -------
+    severity : float
+        δ [-].
+    depth : float
+        q [m], the root-crack depth that causes δ (potential-energy tooth model).
+
+    References
+    ----------
+    .. [1] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    The Eqs. 9-10 pulse model uses δ alone (no tooth geometry, q = NaN); with
+    the default geometric model ``resolve_crack(GearboxParams(), crack=0.2)``
+    gives q = 3.81 mm (a few seconds: the potential-energy tables).
+
+    >>> from gearvib.model.params import DefectParams, GearboxParams, MeshParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   defects=DefectParams(crack_model="pulse"))
+    >>> resolve_crack(p, crack=0.2)
+    (0.2, nan)
     """
     from gearvib.model.registry import crack_depth_from_severity, severity_from_crack_depth
 
@@ -91,6 +152,39 @@ def mesh_stiffness_series(
     instead of being snapped to a step boundary. For the Eqs. 9-10 models
     k = k̄ (1 - D̄), which equals the mean of the product except in a step
     where both jump. ``crack`` is δ; ``crack_depth`` [m] may replace it.
+
+    Parameters
+    ----------
+    model : GearboxModel
+        The assembled model (mesh and crack models).
+    t : numpy.ndarray
+        Times [s].
+    rpm : float
+        Input-shaft speed [rpm].
+    crack : float
+        Severity δ [-].
+    window : float
+        Averaging window w [s] (0: point values).
+    crack_depth : float, optional
+        Root-crack depth q [m] instead of δ.
+
+    Returns
+    -------
+    numpy.ndarray
+        k(t) [N/m].
+
+    Examples
+    --------
+    Over whole mesh periods the square-wave model averages to k_m:
+
+    >>> import numpy as np
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> k = mesh_stiffness_series(assemble(p), np.arange(1100) / 550.0 / 100, 500.0)
+    >>> round(float(k.mean()) / 1e8, 3)
+    1.5
     """
     from gearvib.model.registry import CRACK_MODELS, MESH_STIFFNESS_MODELS, CrackContext
 
@@ -113,11 +207,34 @@ def mesh_stiffness_series(
 
 
 def run_size(params: GearboxParams, duration: float, fs: float) -> dict[str, float]:
-    """Estimated size of a run before any work: samples, solver steps, memory [B].
+    """Estimated size of a run before any work: samples, solver steps, memory.
 
     Steps = (duration + solver.settle_time) · fs · substeps, substeps the
     smallest integer giving a step <= ``solver.max_step``; memory ≈ 64 B per
     step (loads, stiffness series) + 2 × 24 DOF × 8 B per output sample.
+
+    Parameters
+    ----------
+    params : GearboxParams
+        Its ``solver.max_step`` [s] and ``solver.settle_time`` [s].
+    duration : float
+        Kept simulated time [s].
+    fs : float
+        Output sampling frequency [Hz].
+
+    Returns
+    -------
+    dict
+        ``samples`` [-], ``steps`` [-], ``substeps`` [-], ``memory_bytes`` [B].
+
+    Examples
+    --------
+    1 s at 20 kHz with 10 µs steps: 5 steps per sample, 0.1 s settling included.
+
+    >>> from gearvib.model.params import GearboxParams
+    >>> size = run_size(GearboxParams(), 1.0, 20000.0)
+    >>> size["substeps"], size["steps"]
+    (5, 110000.0)
     """
     sub = max(1, math.ceil(1.0 / (fs * params.solver.max_step) - 1e-9))
     steps = (duration + params.solver.settle_time) * fs * sub
@@ -176,13 +293,22 @@ class GearboxProblem:
     x0, v0 : ndarray (n,)
         Static equilibrium at t_0 [m, rad] and zero velocity.
     load0, dk0
-        Loads and stiffness change at t_0.
+        Loads [N·m, N] and stiffness change [N/m] at t_0.
     dt : float
         Solver step [s].
     substeps, n_settle, n_out : int
         Steps per output sample, dropped settling samples, kept samples.
     info : dict
         Frequencies [Hz], torques [N·m] and geometry of the run.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> prob = prepare(p, duration=0.02, fs=20000.0)
+    >>> prob.dt, prob.substeps, prob.n_out, prob.loads.shape   # (0.01 + 0.02) s of 10 µs steps
+    (1e-05, 5, 400, (3000, 5))
     """
 
     model: GearboxModel
@@ -220,6 +346,42 @@ def prepare(
     ``mesh_stiffness`` is a user's k(θ) of the input gear (function or
     (angle, k) table) replacing the configured mesh model; ``force`` lifts the
     size limits :data:`MAX_SAMPLES` and :data:`MAX_STEPS`.
+
+    Parameters
+    ----------
+    params : GearboxParams, optional
+        Model parameters.
+    rpm, duration, fs, crack, eccentricity, mill_forces
+        As :func:`simulate` ([rpm], [s], [Hz], [-], [m], forces [N]).
+    crack_depth : float, optional
+        Root-crack depth q [m].
+    mesh_stiffness : callable or (angle, k), optional
+        A user's k(θ) [N/m].
+    force : bool
+        Lift the size limits.
+
+    Returns
+    -------
+    GearboxProblem
+        Matrices, loads, stiffness series and initial state.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        A bad input (named as the CLI flag), before any work.
+
+    Examples
+    --------
+    The sampling rate must resolve the mesh harmonics:
+
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> prepare(p, fs=1000.0)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid fs = 1000.0: must exceed 2 x 3 mesh harmonics x Gmf
+    550 Hz = 3300 Hz
     """
     from gearvib.model.registry import check_waveforms
 
@@ -322,7 +484,35 @@ def prepare(
 
 
 def solve(prob: GearboxProblem, callback: Callable[[int], None] | None = None) -> NewmarkResult:
-    """Run the Newmark loop of a :class:`GearboxProblem`; returns a NewmarkResult."""
+    """Run the Newmark loop of a :class:`GearboxProblem`.
+
+    Parameters
+    ----------
+    prob : GearboxProblem
+        From :func:`prepare`.
+    callback : callable, optional
+        Called with the number of steps done after each chunk (progress).
+
+    Returns
+    -------
+    NewmarkResult
+        Displacement [m, rad] and acceleration [m/s², rad/s²] of the
+        observable DOF at every output sample (settling included).
+
+    References
+    ----------
+    .. [1] N. M. Newmark, "A method of computation for structural dynamics",
+       *J. Eng. Mech. Div. (ASCE)* 85 (1959) 67-94, doi:10.1061/JMCEA3.0000098.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   solver=SolverParams(settle_time=0.01))
+    >>> res = solve(prepare(p, duration=0.02, fs=20000.0))
+    >>> res.displacement.shape   # 600 samples of 0.03 s (settling too), 24 observable DOF
+    (600, 24)
+    """
     m = prob.model
     sp = m.params.solver
     sub = prob.substeps
@@ -389,6 +579,35 @@ def simulate(
     force : bool
         Run even beyond :data:`MAX_SAMPLES` output samples or
         :data:`MAX_STEPS` solver steps (memory: :func:`run_size`).
+
+    Returns
+    -------
+    GearboxResponse
+        Displacements [m, rad] and accelerations [m/s², rad/s²] of the 24
+        observable DOF, the mesh stiffness and the run's info.
+
+    References
+    ----------
+    .. [1] N. M. Newmark, "A method of computation for structural dynamics",
+       *J. Eng. Mech. Div. (ASCE)* 85 (1959) 67-94, doi:10.1061/JMCEA3.0000098.
+
+    Examples
+    --------
+    With a constant mesh stiffness and no eccentricity the mesh deflection
+    σᵀX is the static F / k_m, F = C_R / R_b2 = 50 N·m / 55.4 mm:
+
+    >>> from gearvib.model.assembly import assemble
+    >>> from gearvib.model.params import GearboxParams, MeshParams, SolverParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square", stiffness_ratio=1.0),
+    ...                   solver=SolverParams(settle_time=0.05))
+    >>> r = simulate(p, duration=0.02, fs=20000.0, eccentricity=0.0)
+    >>> r.acceleration.shape, r.info["mesh_frequency_hz"]
+    ((400, 24), 550.0)
+    >>> sigma = assemble(p).sigma[:24]
+    >>> round(float((r.displacement @ sigma).mean()) * 1e6, 3)   # [µm]
+    6.012
+    >>> round(50 / 0.0554419 / 1.5e8 * 1e6, 3)   # F / k_m by hand [µm]
+    6.012
     """
     p = GearboxParams() if params is None else params
     if not isinstance(p, GearboxParams):
