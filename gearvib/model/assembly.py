@@ -91,6 +91,14 @@ class GearboxModel:
     n_internal : int
         Internal DOF after the observable ones (the bending slopes of the
         unreduced shafts, 2 per node; 0 for the condensed / App. B shafts).
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"))
+    >>> m = assemble(p)
+    >>> m.mass.shape, m.n_internal, (m.motor_node, m.pinion_node, m.wheel_node, m.mill_node)
+    ((40, 40), 16, (1, 4, 5, 8))
     """
 
     mass: np.ndarray
@@ -173,6 +181,27 @@ def shaft_node_order(z: np.ndarray, gear_position: float) -> list[int]:
 
     From the drive end (z = 0) up to the gear, then from the far end (z = L)
     back towards it, the gear node last (see the module docstring).
+
+    Parameters
+    ----------
+    z : numpy.ndarray
+        Ascending axial node positions of one shaft [m].
+    gear_position : float
+        Axial position of the gear [m] (one of ``z``).
+
+    Returns
+    -------
+    list of int
+        Indices into ``z`` in global order.
+
+    Examples
+    --------
+    Four elements, gear at 0.3 m: nodes 0, 1, 2 from the drive end, then the
+    far end (0.5 m) and the gear node last:
+
+    >>> import numpy as np
+    >>> shaft_node_order(np.array([0.0, 0.1, 0.2, 0.3, 0.5]), 0.3)
+    [0, 1, 2, 4, 3]
     """
     z = np.asarray(z, dtype=float)
     g = int(np.argmin(np.abs(z - gear_position)))
@@ -180,7 +209,29 @@ def shaft_node_order(z: np.ndarray, gear_position: float) -> list[int]:
 
 
 def gear_radii(params: GearboxParams) -> tuple[float, float]:
-    """Radii R_b1 (input gear), R_b2 (output gear) used in σ [m] (Table 3 / docs)."""
+    """Radii R_b1 (input gear), R_b2 (output gear) used in σ [m] (Table 3 / docs).
+
+    Parameters
+    ----------
+    params : GearboxParams
+        Teeth, module, pressure angle and ``mesh.radius_convention``.
+
+    Returns
+    -------
+    rb1, rb2 : float
+        [m].
+
+    Examples
+    --------
+    Base radii m Z cos α / 2 of the 66- and 59-tooth gears:
+
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> [round(float(r), 5) for r in gear_radii(GearboxParams())]
+    [0.06202, 0.05544]
+    >>> lit = GearboxParams(mesh=MeshParams(radius_convention="paper_table3"))
+    >>> [float(r) for r in gear_radii(lit)]   # the pitch radii, as Table 3
+    [0.066, 0.059]
+    """
     m = params.mesh
     alpha = np.deg2rad(m.pressure_angle_deg)
     zi, zo = params.input_gear.teeth, params.output_gear.teeth
@@ -195,6 +246,32 @@ def mesh_levels(params: GearboxParams, mesh_stiffness: Any = None,
 
     ``mesh_stiffness``: a user's k(θ) (see :func:`gearvib.model.registry.as_tabulated`),
     which replaces the configured model.
+
+    Parameters
+    ----------
+    params : GearboxParams
+        The mesh parameters.
+    mesh_stiffness : callable or (angle, k), optional
+        A user's k(θ) [N/m].
+    mesh_load : float, optional
+        Mesh force [N] of a tip-relieved (loaded) stiffness.
+
+    Returns
+    -------
+    table : MeshTable or None
+        The tabulated stiffness (``None`` for the square wave).
+    eps : float
+        Contact ratio ε [-].
+    k1, k2, k_mean : float
+        [N/m].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"))
+    >>> table, eps, k1, k2, km = mesh_levels(p)
+    >>> table is None, round(eps, 4), round(k2 / k1, 12), km
+    (True, 1.7906, 1.5, 150000000.0)
     """
     from gearvib.model.registry import as_tabulated, pe_table
 
@@ -220,6 +297,44 @@ def assemble(params: GearboxParams | None = None, mesh_stiffness: Any = None,
     ``mesh_stiffness``: optional user k(θ) of the input gear (a function or
     an (angle, k) table, :func:`gearvib.model.registry.as_tabulated`);
     ``mesh_load`` [N]: the mesh force of a tip-relieved (loaded) stiffness.
+
+    Parameters
+    ----------
+    params : GearboxParams, optional
+        Model parameters (default ``GearboxParams()``).
+    mesh_stiffness : callable or (angle, k), optional
+        A user's k(θ) of the input gear [N/m].
+    mesh_load : float, optional
+        Mesh force of a tip-relieved stiffness [N].
+
+    Returns
+    -------
+    GearboxModel
+        M, K̄, C, σ and the node numbering.
+
+    References
+    ----------
+    .. [1] M. I. Friswell, J. E. T. Penny, S. D. Garvey and A. W. Lees,
+       *Dynamics of Rotating Machines*, Cambridge University Press, 2010,
+       doi:10.1017/CBO9780511780509.
+
+    Examples
+    --------
+    A rigid x translation of everything carries the total mass (two steel
+    shafts 2 × 3.97 kg, gears 1.8 + 2.5 kg, motor 8 kg, drum 125.4 kg); K̄ has
+    one zero mode, the drive-line rotation:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"))
+    >>> m = assemble(p)
+    >>> u = np.zeros(len(m.mass)); u[0:24:3] = 1.0   # x of the 8 nodes
+    >>> round(float(u @ m.mass @ u), 4)
+    145.6394
+    >>> round(2 * 7800 * np.pi * 0.018**2 * 0.5 + 1.8 + 2.5 + 8.0 + 125.4, 4)
+    145.6394
+    >>> int(np.sum(np.linalg.eigvalsh(m.stiffness) < 1e-3))
+    1
     """
     p = GearboxParams() if params is None else params
     Mi, Ki, zi = shaft_matrices(p.input_shaft)
