@@ -841,6 +841,11 @@ def run_yade(scene: MillScene | None = None, settings: RunSettings | None = None
         Rate of the one-contact-per-surface-patch pass [Hz] (default: the
         output rate; ``float("inf")`` = every step); see docs/yade.md.
 
+    Returns
+    -------
+    MillResult
+        The recorded run (``engine = "yade"``).
+
     Raises
     ------
     ParameterError
@@ -848,11 +853,6 @@ def run_yade(scene: MillScene | None = None, settings: RunSettings | None = None
     EngineError
         Yade missing (the message names ``apt-get install yade``), failing,
         or running past ``timeout``.
-
-    Returns
-    -------
-    MillResult
-        The recorded run (``engine = "yade"``).
 
     References
     ----------

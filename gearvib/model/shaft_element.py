@@ -63,6 +63,14 @@ class ShaftSection:
         G [Pa].
     shear_coefficient : float
         Timoshenko shear coefficient κ [-].
+
+    Examples
+    --------
+    >>> import math
+    >>> s = ShaftSection(math.pi * 0.018**2, math.pi * 0.018**4 / 4, math.pi * 0.018**4 / 2,
+    ...                  7800.0, 2e11, 2e11 / 2.6, 0.886)
+    >>> round(s.polar_moment / s.second_moment, 12)   # J = 2 I for a circle
+    2.0
     """
 
     area: float
@@ -79,6 +87,30 @@ def shear_coefficient_circular(poisson_ratio: float, radius_ratio: float = 0.0) 
 
     κ = 6 (1 + ν)(1 + m²)² / [(7 + 6ν)(1 + m²)² + (20 + 12ν) m²] with m the
     ratio inner/outer radius (Cowper 1966); solid: 6(1+ν)/(7+6ν).
+
+    Parameters
+    ----------
+    poisson_ratio : float
+        ν [-].
+    radius_ratio : float
+        Inner / outer radius m, in [0, 1) [-].
+
+    Returns
+    -------
+    float
+        κ [-].
+
+    References
+    ----------
+    .. [1] G. R. Cowper, "The shear coefficient in Timoshenko's beam theory",
+       *J. Appl. Mech.* 33 (1966) 335-340, doi:10.1115/1.3625046.
+
+    Examples
+    --------
+    Solid steel section, 6(1 + ν)/(7 + 6ν) = 7.8 / 8.8:
+
+    >>> round(shear_coefficient_circular(0.3), 6), round(7.8 / 8.8, 6)
+    (0.886364, 0.886364)
     """
     m2 = radius_ratio**2
     nu = poisson_ratio
@@ -86,7 +118,26 @@ def shear_coefficient_circular(poisson_ratio: float, radius_ratio: float = 0.0) 
 
 
 def section_properties(shaft: ShaftParams) -> ShaftSection:
-    """Area, moments and material of a :class:`ShaftParams` (SI units)."""
+    """Area, moments and material of a :class:`ShaftParams` (SI units).
+
+    Parameters
+    ----------
+    shaft : ShaftParams
+        Radii [m] and material.
+
+    Returns
+    -------
+    ShaftSection
+        A = π(r_e² - r_i²) [m²], I = π(r_e⁴ - r_i⁴)/4 [m⁴], J = 2I [m⁴], ρ, E,
+        G [Pa] and Cowper's κ [-].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> round(sec.area * 1e3, 6), round(sec.second_moment * 1e8, 4)   # the 36 mm shaft
+    (1.017876, 8.2448)
+    """
     ro, ri = shaft.outer_radius, shaft.inner_radius
     area = np.pi * (ro**2 - ri**2)
     second = np.pi * (ro**4 - ri**4) / 4.0
@@ -107,6 +158,27 @@ def shaft_node_positions(length: float, gear_position: float, n_elements: int) -
     The elements are shared between the spans [0, L_g] and [L_g, L] in
     proportion to their lengths (at least one each) and are uniform within a
     span. Default (L = 0.5, L_g = 0.3, 3 elements): z = 0, 0.15, 0.30, 0.50 m.
+
+    Parameters
+    ----------
+    length : float
+        Shaft length L [m].
+    gear_position : float
+        Gear position L_g [m], in (0, L).
+    n_elements : int
+        Number of elements [-], at least 2.
+
+    Returns
+    -------
+    numpy.ndarray
+        Node positions z [m], ascending.
+
+    Examples
+    --------
+    >>> shaft_node_positions(0.5, 0.3, 3)
+    array([0.  , 0.15, 0.3 , 0.5 ])
+    >>> shaft_node_positions(0.5, 0.3, 5)
+    array([0. , 0.1, 0.2, 0.3, 0.4, 0.5])
     """
     if not (0.0 < gear_position < length):
         raise ParameterError("gear_position", gear_position, f"must lie in (0, {length}) m")
@@ -133,9 +205,41 @@ def timoshenko_bending_element(
     and M = translational + rotary inertia parts (Przemieniecki 1968;
     Friswell et al. 2010, Eqs. 5.100-5.103). Φ = 0 gives Euler-Bernoulli.
 
+    Parameters
+    ----------
+    length : float
+        Element length L [m].
+    section : ShaftSection
+        Section and material.
+
     Returns
     -------
     (M, K) : 4x4 arrays [kg, kg·m, kg·m²] and [N/m, N, N·m].
+
+    References
+    ----------
+    .. [1] M. I. Friswell, J. E. T. Penny, S. D. Garvey and A. W. Lees,
+       *Dynamics of Rotating Machines*, Cambridge University Press, 2010,
+       doi:10.1017/CBO9780511780509.
+    .. [2] J. S. Przemieniecki, *Theory of Matrix Structural Analysis*,
+       McGraw-Hill, 1968.
+
+    Examples
+    --------
+    A rigid translation carries the element mass ρAL; rigid translation and
+    rotation strain nothing:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> M, K = timoshenko_bending_element(0.15, sec)
+    >>> u = np.array([1.0, 0.0, 1.0, 0.0])
+    >>> round(float(u @ M @ u), 6), round(sec.density * sec.area * 0.15, 6)
+    (1.190915, 1.190915)
+    >>> bool(np.allclose(K @ u, 0.0)), bool(np.allclose(K @ [0.0, 1.0, 0.15, 1.0], 0.0, atol=1e-6))
+    (True, True)
+    >>> bool(np.allclose(M, M.T) and np.allclose(K, K.T))
+    True
     """
     L = float(length)
     E, G = section.young_modulus, section.shear_modulus
@@ -179,6 +283,29 @@ def torsion_element(length: float, section: ShaftSection) -> tuple[np.ndarray, n
 
     DOF ``[θ1, θ2]`` [rad]: M = ρ J L / 6 · [[2, 1], [1, 2]] [kg·m²],
     K = G J / L · [[1, -1], [-1, 1]] [N·m/rad].
+
+    Parameters
+    ----------
+    length : float
+        Element length L [m].
+    section : ShaftSection
+        Section and material.
+
+    Returns
+    -------
+    M, K : numpy.ndarray
+        2x2 [kg·m²] and [N·m/rad].
+
+    Examples
+    --------
+    The mass matrix sums to the polar inertia ρ J L of the element:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> M, K = torsion_element(0.15, sec)
+    >>> bool(np.isclose(M.sum(), sec.density * sec.polar_moment * 0.15)), float(K.sum())
+    (True, 0.0)
     """
     L = float(length)
     J = section.polar_moment
@@ -192,6 +319,36 @@ def timoshenko_shaft_element(length: float, section: ShaftSection) -> tuple[np.n
 
     Bending in the x-z plane uses (x, φx), in the y-z plane (y, φy), both with
     :func:`timoshenko_bending_element`; torsion θz with :func:`torsion_element`.
+
+    Parameters
+    ----------
+    length : float
+        Element length L [m].
+    section : ShaftSection
+        Section and material.
+
+    Returns
+    -------
+    M, K : numpy.ndarray
+        10x10 [SI].
+
+    References
+    ----------
+    .. [1] M. I. Friswell, J. E. T. Penny, S. D. Garvey and A. W. Lees,
+       *Dynamics of Rotating Machines*, Cambridge University Press, 2010,
+       doi:10.1017/CBO9780511780509.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> M, K = timoshenko_shaft_element(0.15, sec)
+    >>> M.shape, bool(np.allclose(K, K.T))
+    ((10, 10), True)
+    >>> u = np.zeros(10); u[[0, 5]] = 1.0   # x of both nodes
+    >>> round(float(u @ M @ u), 6)   # rho A L
+    1.190915
     """
     Mb, Kb = timoshenko_bending_element(length, section)
     Mt, Kt = torsion_element(length, section)
@@ -217,6 +374,29 @@ def paper_appendix_b_element(length: float, section: ShaftSection) -> tuple[np.n
     M[4, 1] (0-based) is the 54/420 coupling term (printed as 156/420),
     M[2, 5] = ρJL/6 (printed ρJL/3, which would make M singular), and
     K[5, 2], K[5, 5] = ∓ G J / L (printed "GI/I").
+
+    Parameters
+    ----------
+    length : float
+        Element length L [m].
+    section : ShaftSection
+        Section and material.
+
+    Returns
+    -------
+    M, K : numpy.ndarray
+        6x6 [SI].
+
+    Examples
+    --------
+    With the typos corrected M is positive definite:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> M, K = paper_appendix_b_element(0.15, sec)
+    >>> bool(np.all(np.linalg.eigvalsh(M) > 0)), bool(np.allclose(M, M.T))
+    (True, True)
     """
     L = float(length)
     rho, A, Ib, J = section.density, section.area, section.second_moment, section.polar_moment
@@ -251,6 +431,11 @@ class ShaftModel:
         True: Guyan-condense the slopes onto ``[x, y, θz]`` after assembly.
     description : str
         One line for the docs and ``gearvib config show``.
+
+    Examples
+    --------
+    >>> SHAFT_MODELS["timoshenko"].dof_per_node, SHAFT_MODELS["timoshenko_guyan"].condense
+    (5, True)
     """
 
     element: Callable[[float, ShaftSection], tuple[np.ndarray, np.ndarray]]
@@ -286,6 +471,36 @@ def assemble_shaft(
     ``"timoshenko"`` / ``"timoshenko_guyan"``: 5 DOF per node
     ``[x, y, θz, φx, φy]`` (unreduced); ``"paper_appendix_b"``: 3 DOF per
     node ``[x, y, θz]``.
+
+    Parameters
+    ----------
+    positions : numpy.ndarray
+        Node positions z [m].
+    section : ShaftSection
+        Section and material.
+    model : str
+        A name of :data:`SHAFT_MODELS`.
+
+    Returns
+    -------
+    M, K : numpy.ndarray
+        Node-by-node assembled matrices [SI].
+    dof_per_node : int
+        5 or 3.
+
+    Examples
+    --------
+    Four nodes of 5 DOF; a free shaft: rigid x translation carries its mass ρ A L:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import ShaftParams
+    >>> sec = section_properties(ShaftParams())
+    >>> M, K, d = assemble_shaft(shaft_node_positions(0.5, 0.3, 3), sec)
+    >>> M.shape, d
+    ((20, 20), 5)
+    >>> u = np.zeros(20); u[0::5] = 1.0
+    >>> round(float(u @ M @ u), 5), round(sec.density * sec.area * 0.5, 5)
+    (3.96972, 3.96972)
     """
     z = np.asarray(positions, dtype=float)
     if z.ndim != 1 or z.size < 2 or np.any(np.diff(z) <= 0):
@@ -314,9 +529,29 @@ def guyan_condense(
     order); K_r = Tᵀ K T = K_mm - K_ms K_ss⁻¹ K_sm, M_r = Tᵀ M T
     (Guyan 1965, doi:10.2514/3.2874).
 
+    Parameters
+    ----------
+    M, K : numpy.ndarray
+        (n, n) matrices.
+    masters : numpy.ndarray
+        Indices of the kept DOF.
+
     Returns
     -------
     (M_r, K_r, T) with T of shape (n, n_masters).
+
+    Examples
+    --------
+    A massless middle node between springs k1 and k2: condensing it leaves
+    the series stiffness k1 k2 / (k1 + k2):
+
+    >>> import numpy as np
+    >>> k1, k2 = 2.0, 3.0
+    >>> K = np.array([[k1, -k1, 0.0], [-k1, k1 + k2, -k2], [0.0, -k2, k2]])
+    >>> Mr, Kr, T = guyan_condense(np.eye(3), K, np.array([0, 2]))
+    >>> Kr.round(12)
+    array([[ 1.2, -1.2],
+           [-1.2,  1.2]])
     """
     n = K.shape[0]
     masters = np.asarray(masters, dtype=int)
@@ -339,6 +574,27 @@ def plane_dofs(n_nodes: int, n_dof: int, plane: str = "x") -> np.ndarray:
     5 n_nodes) the slopes φx; ``"y"``: y and φy. Order of
     :func:`shaft_matrices`: ``[x, y, θz]`` of every node, then ``[φx, φy]``
     of every node.
+
+    Parameters
+    ----------
+    n_nodes : int
+        Nodes of the shaft [-].
+    n_dof : int
+        Size of the matrix (3 or 5 per node) [-].
+    plane : str
+        ``"x"`` or ``"y"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        DOF indices.
+
+    Examples
+    --------
+    >>> plane_dofs(4, 20, "x")
+    array([ 0,  3,  6,  9, 12, 14, 16, 18])
+    >>> plane_dofs(4, 12, "y")
+    array([ 1,  4,  7, 10])
     """
     j = {"x": 0, "y": 1}[plane]
     idx = [3 * i + j for i in range(n_nodes)]
@@ -357,9 +613,27 @@ def shaft_matrices(
     DOF). ``"timoshenko_guyan"``: the slopes Guyan-condensed out
     (:func:`guyan_condense`); ``"paper_appendix_b"``: assembled directly.
 
+    Parameters
+    ----------
+    shaft : ShaftParams
+        The shaft.
+    positions : numpy.ndarray, optional
+        Node positions [m] (default :func:`shaft_node_positions`).
+
     Returns
     -------
     (M, K, z): 3n x 3n (or 5n x 5n) matrices [SI] and the node positions z [m].
+
+    Examples
+    --------
+    The paper's literal shaft (Appendix B) has the 3 DOF per node of Eq. 12:
+
+    >>> from gearvib.model.params import ShaftParams
+    >>> M, K, z = shaft_matrices(ShaftParams(model="paper_appendix_b"))
+    >>> M.shape, z
+    ((12, 12), array([0.  , 0.15, 0.3 , 0.5 ]))
+    >>> shaft_matrices(ShaftParams())[0].shape   # Timoshenko: slopes kept
+    (20, 20)
     """
     z = (shaft_node_positions(shaft.length, shaft.gear_position, shaft.n_elements)
          if positions is None else np.asarray(positions, dtype=float))
