@@ -62,6 +62,16 @@ import numpy as np
 
 from gearvib.errors import ParameterError
 
+
+@functools.lru_cache(maxsize=8)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [-1, 1], computed once per ``n`` (read-only)."""
+    g, w = np.polynomial.legendre.leggauss(n)
+    g.flags.writeable = False
+    w.flags.writeable = False
+    return g, w
+
+
 #: Sainsot et al. (2004) Table: X* = A/θ_f² + B h_f² + C h_f/θ_f + D/θ_f + E h_f + F
 SAINSOT_COEFFICIENTS = {
     "L": (-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045),
@@ -76,7 +86,24 @@ LIGAMENT_MIN = 0.1
 
 
 def involute(angle: np.ndarray | float) -> np.ndarray | float:
-    """inv α = tan α - α [rad] (``angle`` in rad)."""
+    """Involute function inv α = tan α - α [rad].
+
+    Parameters
+    ----------
+    angle : float or numpy.ndarray
+        α [rad].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        inv α [rad].
+
+    Examples
+    --------
+    >>> import math
+    >>> round(float(involute(math.radians(20.0))), 6)   # tabulated: inv 20° = 0.014904
+    0.014904
+    """
     return np.tan(angle) - angle
 
 
@@ -102,6 +129,15 @@ class ToothGeometry:
         the form circle (Ma et al. 2014, doi:10.1016/j.engfailanal.2014.03.005
         eqs. for the transition curve); False: the involute extended down to
         the root circle (the usual simplification when r_f > r_b).
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> g = pair.gear1
+    >>> g.teeth, round(g.pitch_radius, 6), round(g.tip_radius, 6), round(g.root_radius, 6)
+    (66, 0.066, 0.068, 0.0635)
     """
 
     module: float
@@ -205,7 +241,7 @@ class ToothGeometry:
         on the fillet and ``n`` on the involute), shape (..., 2n) or (..., n).
         """
         rc = np.asarray(contact_radius, dtype=float)
-        g, w = np.polynomial.legendre.leggauss(n)
+        g, w = _gauss_legendre(n)
         r0 = self.form_radius
         half = 0.5 * (rc - r0)[..., None]
         rho = r0 + half * (g + 1.0)
@@ -243,6 +279,45 @@ def crack_boundary(gear: ToothGeometry, x: np.ndarray, depth: float, angle: floa
 
     h_q = h_f - q sin ν up to the crack tip's section x_q = x_f + q cos ν,
     then rising at 45° (the load spreads around the tip): h_q + (x - x_q).
+
+    Parameters
+    ----------
+    gear : ToothGeometry
+        The tooth.
+    x : numpy.ndarray
+        Sections along the tooth centre line [m].
+    depth : float
+        Crack depth q [m].
+    angle : float
+        Crack angle ν to the centre line [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        Signed edge position [m] at each section.
+
+    References
+    ----------
+    .. [1] F. Chaari, T. Fakhfakh and M. Haddar, "Analytical modelling of spur
+       gear tooth crack and influence on gearmesh stiffness", *Eur. J. Mech.
+       A/Solids* 28 (2009) 461-468, doi:10.1016/j.euromechsol.2008.10.001.
+    .. [2] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    Before the crack tip's section the edge is the constant h_f - q sin ν:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> g = pair.gear1
+    >>> e = crack_boundary(g, np.array([0.0, 1e-3]), 2e-3, math.pi / 4)
+    >>> bool(np.allclose(e, g.root_half_thickness - 2e-3 * math.sin(math.pi / 4)))
+    True
     """
     xf, hf = gear.root_section()
     hq = hf - depth * math.sin(angle)
@@ -251,14 +326,81 @@ def crack_boundary(gear: ToothGeometry, x: np.ndarray, depth: float, angle: floa
 
 
 def ligament_ratio(gear: ToothGeometry, depth: float, angle: float) -> float:
-    """Smallest (h_x + edge)/(2 h_f) over the tooth: the uncracked share left [-]."""
+    """Smallest (h_x + edge)/(2 h_f) over the tooth: the uncracked share left [-].
+
+    Parameters
+    ----------
+    gear : ToothGeometry
+        The tooth.
+    depth : float
+        Crack depth q [m].
+    angle : float
+        Crack angle ν [rad].
+
+    Returns
+    -------
+    float
+        The smallest uncracked share [-].
+
+    References
+    ----------
+    .. [1] F. Chaari, T. Fakhfakh and M. Haddar, "Analytical modelling of spur
+       gear tooth crack and influence on gearmesh stiffness", *Eur. J. Mech.
+       A/Solids* 28 (2009) 461-468, doi:10.1016/j.euromechsol.2008.10.001.
+    .. [2] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    A deeper crack leaves less ligament (never more):
+
+    >>> import math
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> g = pair.gear1
+    >>> ligament_ratio(g, 3e-3, math.pi / 4) <= ligament_ratio(g, 0.0, math.pi / 4)
+    True
+    """
     x, h, _ = gear.beam(np.array(gear.tip_radius), 400)
     edge = np.minimum(h, crack_boundary(gear, x, depth, angle))
     return float(np.min(h + edge) / (2.0 * gear.root_half_thickness))
 
 
 def hertz_compliance(young: float, poisson: float, face_width: float) -> float:
-    """1/k_h = 4(1 - ν²)/(π E L) [m/N] (Yang & Sun 1985), equal materials."""
+    """Hertzian contact compliance 1/k_h = 4(1 - ν²)/(π E L) of two equal-material teeth [m/N].
+
+    Parameters
+    ----------
+    young : float
+        E [Pa].
+    poisson : float
+        ν [-].
+    face_width : float
+        L [m].
+
+    Returns
+    -------
+    float
+        1/k_h [m/N].
+
+    References
+    ----------
+    .. [1] D. C. H. Yang and Z. S. Sun, "A rotary model for spur gear
+       dynamics", *J. Mech. Transm. Autom. Des.* 107 (1985) 529-535,
+       doi:10.1115/1.3258672.
+
+    Examples
+    --------
+    Steel, the 7.84 mm face width: k_h = π E L / (4 (1 - ν²)):
+
+    >>> import math
+    >>> round(1 / hertz_compliance(2e11, 0.3, 7.84e-3) / 1e9, 4)
+    1.3533
+    >>> round(math.pi * 2e11 * 7.84e-3 / (4 * 0.91) / 1e9, 4)
+    1.3533
+    """
     return 4.0 * (1.0 - poisson**2) / (math.pi * young * face_width)
 
 
@@ -295,6 +437,30 @@ def tooth_compliances(
     -------
     dict
         ``bending``, ``shear``, ``axial``, ``fillet`` arrays like ``contact_radius``.
+
+    References
+    ----------
+    .. [1] J. Yang and T. Lin, "Dynamic analysis of gear systems with a
+       time-varying mesh stiffness", *J. Mech. Transm. Autom. Des.* 109
+       (1987), doi:10.1115/1.3258790.
+    .. [2] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to
+       tooth deflections - a new bidimensional analytical formula", *J. Mech.
+       Des.* 126 (2004) 748-752, doi:10.1115/1.1758252.
+
+    Examples
+    --------
+    All four compliances are positive at the pitch point; the fillet
+    foundation is the largest single term of this short tooth:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> c = tooth_compliances(pair.gear1, np.array([0.066]), 2e11, 0.3, 7.84e-3)
+    >>> sorted(c), all(float(v[0]) > 0 for v in c.values())
+    (['axial', 'bending', 'fillet', 'shear'], True)
+    >>> max(c, key=lambda k: float(c[k][0]))
+    'fillet'
     """
     rc = np.asarray(contact_radius, dtype=float)
     shear_mod = young / (2.0 * (1.0 + poisson))
@@ -335,6 +501,14 @@ class GearPair:
         E [Pa], ν [-] of both gears.
     face_width : float
         L [m].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> round(pair.centre_distance, 6), round(pair.contact_ratio, 4)   # (66 + 59) m / 2
+    (0.125, 1.7906)
     """
 
     gear1: ToothGeometry
@@ -429,6 +603,15 @@ class MeshTable:
         Z_c, mesh periods per revolution of the cracked gear.
     contact_ratio : float
         ε [-].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> t = mesh_table(pair, n_per_mesh=32)
+    >>> t.cells.shape, t.teeth, t.n_per_mesh   # 66 mesh periods per revolution
+    ((2112,), 66, 32)
     """
 
     cells: np.ndarray
@@ -496,6 +679,11 @@ class TipRelief:
         given as the fraction of ε - 1 it covers [-], in (0, 1].
     load : float
         Normal force F on the mesh [N] at which the loaded stiffness is taken.
+
+    Examples
+    --------
+    >>> TipRelief()   # no relief
+    TipRelief(amount=0.0, start=1.0, load=0.0)
     """
 
     amount: float = 0.0
@@ -509,6 +697,34 @@ def relief_gap(pair: GearPair, s: np.ndarray, relief: TipRelief) -> np.ndarray:
     The driven gear's tip meets the driver at the start of contact (s = 0),
     the driver's tip at the end (s = ε): e = C_a (1 - s/l) for s < l and
     C_a (s - (ε - l))/l for s > ε - l, l = ``start`` · (ε - 1).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair (its contact ratio ε).
+    s : numpy.ndarray
+        Position of the pair in its contact [base pitches], in [0, ε].
+    relief : TipRelief
+        The relief.
+
+    Returns
+    -------
+    numpy.ndarray
+        e(s) [m].
+
+    Examples
+    --------
+    Long relief of 10 µm: the full C_a at the start of contact, none in the
+    single-contact zone:
+
+    >>> import numpy as np
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> r = TipRelief(amount=1e-5, start=1.0, load=900.0)
+    >>> gap = relief_gap(pair, np.array([0.0, 0.9]), r)
+    >>> float(gap[0]), float(gap[1])
+    (1e-05, 0.0)
     """
     s = np.asarray(s, dtype=float)
     if relief.amount <= 0.0:
@@ -525,6 +741,34 @@ def loaded_stiffness(compliance: np.ndarray, gap: np.ndarray, on: np.ndarray,
 
     δ solves F = Σ_j max(0, δ - e_j)/c_j over the pairs ``on`` (axis 1), c_j
     [m/N], e_j [m]; without gaps this is Σ 1/c_j whatever F.
+
+    Parameters
+    ----------
+    compliance : numpy.ndarray
+        (n, pairs) compliances c_j [m/N].
+    gap : numpy.ndarray
+        (n, pairs) gaps e_j [m].
+    on : numpy.ndarray
+        (n, pairs) bool: pair in contact.
+    load : float
+        Mesh force F [N].
+
+    Returns
+    -------
+    numpy.ndarray
+        (n,) secant stiffness F/δ [N/m].
+
+    Examples
+    --------
+    Two equal springs of 1e8 N/m in parallel give 2e8 N/m; a 1 µm gap on one
+    of them lowers the secant stiffness at 900 N:
+
+    >>> import numpy as np
+    >>> c, on = np.array([[1e-8, 1e-8]]), np.ones((1, 2), dtype=bool)
+    >>> loaded_stiffness(c, np.zeros((1, 2)), on, 900.0)
+    array([2.e+08])
+    >>> loaded_stiffness(c, np.array([[0.0, 1e-6]]), on, 900.0)   # F = k d + k (d - e)
+    array([1.8e+08])
     """
     c = np.where(on, compliance, np.inf)
     e = np.where(on, gap, np.inf)
@@ -557,6 +801,52 @@ def mesh_table(pair: GearPair, crack_depth: float = 0.0, crack_angle: float = ma
     pair (s = w, for w < ε) has the cracked compliance over its whole
     engagement, once per revolution (Z_c mesh periods) of the cracked gear.
     Each cell holds the mean of ``sub`` point values.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    crack_depth : float
+        Root-crack depth q [m] (0: healthy).
+    crack_angle : float
+        ν [rad].
+    cracked : int
+        1 (driver) or 2 (driven) carries the crack.
+    n_per_mesh : int
+        Cells per mesh period [-].
+    relief : TipRelief
+        Tip relief and load.
+    sub : int
+        Point values per cell [-].
+
+    Returns
+    -------
+    MeshTable
+        Cell means [N/m].
+
+    References
+    ----------
+    .. [1] J. Yang and T. Lin, "Dynamic analysis of gear systems with a
+       time-varying mesh stiffness", *J. Mech. Transm. Autom. Des.* 109
+       (1987), doi:10.1115/1.3258790.
+    .. [2] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to
+       tooth deflections - a new bidimensional analytical formula", *J. Mech.
+       Des.* 126 (2004) 748-752, doi:10.1115/1.1758252.
+
+    Examples
+    --------
+    With the default face width the healthy mean is the paper's k_m = 1.5e8 N/m
+    (the width was chosen so, docs/model.md); a crack lowers the table:
+
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> healthy = mesh_table(pair, n_per_mesh=32)
+    >>> round(float(healthy.healthy.mean()) / 1e8, 3)
+    1.5
+    >>> cracked = mesh_table(pair, crack_depth=2e-3, n_per_mesh=32)
+    >>> bool(cracked.cells.min() < healthy.cells.min())
+    True
     """
     pair.validate()
     eps = pair.contact_ratio
@@ -589,7 +879,33 @@ def mesh_table(pair: GearPair, crack_depth: float = 0.0, crack_angle: float = ma
 
 @functools.lru_cache(maxsize=64)
 def max_crack_depth(pair: GearPair, crack_angle: float, cracked: int = 1) -> float:
-    """Largest depth q [m] of the model: the thinnest ligament keeps 10 % of 2 h_f."""
+    """Largest depth q [m] of the model: the thinnest ligament keeps 10 % of 2 h_f.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    crack_angle : float
+        ν [rad].
+    cracked : int
+        1 or 2.
+
+    Returns
+    -------
+    float
+        q_max [m].
+
+    Examples
+    --------
+    About 5 mm for the 2 mm module tooth at ν = 45°:
+
+    >>> import math
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> round(max_crack_depth(pair, math.pi / 4) * 1e3, 2)
+    5.0
+    """
     from scipy.optimize import brentq
 
     g = pair.gear1 if cracked == 1 else pair.gear2
@@ -605,6 +921,46 @@ def stiffness_drop(pair: GearPair, crack_depth: float, crack_angle: float = math
     max over the cracked tooth's engagement of (k_healthy - k_cracked)/k_healthy,
     on the point values of :func:`mesh_table` (``n`` cells per mesh period, one
     point each).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    crack_depth : float
+        q [m].
+    crack_angle : float
+        ν [rad].
+    cracked : int
+        1 or 2.
+    relief : TipRelief
+        Tip relief and load.
+    n : int
+        Cells per mesh period [-].
+
+    Returns
+    -------
+    float
+        δ [-].
+
+    References
+    ----------
+    .. [1] F. Chaari, T. Fakhfakh and M. Haddar, "Analytical modelling of spur
+       gear tooth crack and influence on gearmesh stiffness", *Eur. J. Mech.
+       A/Solids* 28 (2009) 461-468, doi:10.1016/j.euromechsol.2008.10.001.
+    .. [2] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    >>> import math
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> stiffness_drop(pair, 0.0)
+    0.0
+    >>> round(stiffness_drop(pair, 2e-3, n=64), 3)   # a 2 mm root crack: 2.9 %
+    0.029
     """
     if crack_depth <= 0.0:
         return 0.0
@@ -618,7 +974,46 @@ def stiffness_drop(pair: GearPair, crack_depth: float, crack_angle: float = math
 @functools.lru_cache(maxsize=256)
 def crack_depth_for_drop(pair: GearPair, drop: float, crack_angle: float = math.pi / 4.0,
                          cracked: int = 1, relief: TipRelief = TipRelief()) -> float:
-    """Inverse of :func:`stiffness_drop`: the depth q [m] whose largest drop is δ = ``drop``."""
+    """Inverse of :func:`stiffness_drop`: the depth q [m] whose largest drop is δ = ``drop``.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The pair.
+    drop : float
+        δ [-].
+    crack_angle : float
+        ν [rad].
+    cracked : int
+        1 or 2.
+    relief : TipRelief
+        Tip relief and load.
+
+    Returns
+    -------
+    float
+        q [m].
+
+    References
+    ----------
+    .. [1] F. Chaari, T. Fakhfakh and M. Haddar, "Analytical modelling of spur
+       gear tooth crack and influence on gearmesh stiffness", *Eur. J. Mech.
+       A/Solids* 28 (2009) 461-468, doi:10.1016/j.euromechsol.2008.10.001.
+    .. [2] S. Wu, M. J. Zuo and A. Parey, "Simulation of spur gear dynamics
+       and estimation of fault growth", *J. Sound Vib.* 317 (2008) 608-624,
+       doi:10.1016/j.jsv.2008.03.038.
+
+    Examples
+    --------
+    It inverts :func:`stiffness_drop`:
+
+    >>> from gearvib.model.params import GearboxParams
+    >>> from gearvib.model.registry import gear_pair
+    >>> pair = gear_pair(GearboxParams())   # 66/59 teeth, m = 2 mm, L = 7.84 mm
+    >>> q = crack_depth_for_drop(pair, 0.2)
+    >>> round(q * 1e3, 2), round(stiffness_drop(pair, q), 3)
+    (3.81, 0.2)
+    """
     from scipy.optimize import brentq
 
     if drop <= 0.0:
