@@ -52,6 +52,13 @@ class ModelSpec:
     needs_healthy : bool
         Crack models: whether ``function`` uses the healthy series (False:
         it evaluates the whole cracked mesh itself).
+
+    Examples
+    --------
+    >>> MESH_STIFFNESS_MODELS["square"].params
+    ('mean_stiffness', 'stiffness_ratio', 'stiffness_harmonics')
+    >>> CRACK_MODELS["geometric"].needs_healthy
+    False
     """
 
     params: tuple[str, ...]
@@ -77,6 +84,12 @@ class CrackContext:
         Z_c of the cracked gear.
     phase : float
         Fraction of a revolution at which the cracked tooth enters mesh [-].
+
+    Examples
+    --------
+    >>> c = CrackContext(severity=0.2, depth=0.0, rotation_frequency=500 / 60, teeth=66, phase=0.0)
+    >>> round(c.rotation_frequency * c.teeth, 6)   # the cracked tooth's mesh frequency [Hz]
+    550.0
     """
 
     severity: float
@@ -90,7 +103,25 @@ class CrackContext:
 # the potential-energy pair of a parameter set
 # ---------------------------------------------------------------------------
 def gear_pair(params: GearboxParams) -> GearPair:
-    """The :class:`gearvib.model.tvms.GearPair` of ``params`` (input gear drives)."""
+    """The :class:`gearvib.model.tvms.GearPair` of ``params`` (input gear drives).
+
+    Parameters
+    ----------
+    params : GearboxParams
+        Teeth, module, pressure angle, addendum/dedendum, bore, material, face width.
+
+    Returns
+    -------
+    GearPair
+        Driver = input gear, driven = output gear.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams
+    >>> pair = gear_pair(GearboxParams())
+    >>> pair.gear1.teeth, pair.gear2.teeth, pair.face_width
+    (66, 59, 0.00784)
+    """
     from gearvib.model.tvms import GearPair, ToothGeometry
 
     m = params.mesh
@@ -108,10 +139,33 @@ def gear_pair(params: GearboxParams) -> GearPair:
 
 
 def relief(params: GearboxParams, load: float | None = None):
-    """The :class:`gearvib.model.tvms.TipRelief` of ``params`` at mesh force ``load`` [N].
+    """The :class:`gearvib.model.tvms.TipRelief` of ``params`` at mesh force ``load``.
 
     ``None``: the mesh force of the configured resistive torque,
     |C_R|/R_b2. Without relief the load does not matter (and is dropped).
+
+    Parameters
+    ----------
+    params : GearboxParams
+        Its ``mesh.tip_relief`` [m], ``mesh.tip_relief_length`` [-] and loads.
+    load : float, optional
+        Mesh force F [N].
+
+    Returns
+    -------
+    TipRelief
+        Amount [m], start [-], load [N].
+
+    Examples
+    --------
+    With 10 µm relief the load is the resistive torque's mesh force
+    C_R / R_b2 = 50 N·m / 55.44 mm:
+
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> relief(GearboxParams())
+    TipRelief(amount=0.0, start=1.0, load=0.0)
+    >>> round(relief(GearboxParams(mesh=MeshParams(tip_relief=1e-5))).load, 1)
+    901.8
     """
     from gearvib.model.tvms import TipRelief
 
@@ -131,9 +185,34 @@ def _crack_args(params: GearboxParams) -> tuple[float, int]:
 
 
 def pe_table(params: GearboxParams, depth: float = 0.0, load: float | None = None) -> MeshTable:
-    """PE mesh stiffness over a revolution of the cracked gear, crack of depth [m].
+    """Potential-energy mesh stiffness over a revolution of the cracked gear.
 
-    ``load``: mesh force [N] for the tip-relieved (loaded) stiffness.
+    Parameters
+    ----------
+    params : GearboxParams
+        Tooth geometry, material, crack angle and cracked gear, table points.
+    depth : float
+        Root-crack depth q [m] (0: healthy).
+    load : float, optional
+        Mesh force [N] for the tip-relieved (loaded) stiffness.
+
+    Returns
+    -------
+    MeshTable
+        Cell means [N/m] (cached per parameter set).
+
+    References
+    ----------
+    .. [1] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to
+       tooth deflections - a new bidimensional analytical formula", *J. Mech.
+       Des.* 126 (2004) 748-752, doi:10.1115/1.1758252.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> t = pe_table(GearboxParams(mesh=MeshParams(table_points=32)))
+    >>> t.teeth, t.cells.shape, round(float(t.healthy.mean()) / 1e8, 3)
+    (66, (2112,), 1.5)
     """
     from gearvib.model.tvms import mesh_table
 
@@ -144,7 +223,37 @@ def pe_table(params: GearboxParams, depth: float = 0.0, load: float | None = Non
 
 def crack_depth_from_severity(params: GearboxParams, severity: float,
                               load: float | None = None) -> float:
-    """Depth q [m] whose largest mesh-stiffness drop is δ = ``severity`` (PE geometry)."""
+    """Depth q whose largest mesh-stiffness drop is δ = ``severity`` (PE geometry).
+
+    Parameters
+    ----------
+    params : GearboxParams
+        The tooth model.
+    severity : float
+        δ [-], in [0, the drop of the deepest crack of the model].
+    load : float, optional
+        Mesh force [N] of a tip-relieved stiffness.
+
+    Returns
+    -------
+    float
+        q [m].
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        δ beyond what the model's deepest crack gives.
+
+    Examples
+    --------
+    Round trip through :func:`severity_from_crack_depth`:
+
+    >>> from gearvib.model.params import GearboxParams
+    >>> p = GearboxParams()
+    >>> q = crack_depth_from_severity(p, 0.2)
+    >>> round(q * 1e3, 2), round(severity_from_crack_depth(p, q), 6)
+    (3.81, 0.2)
+    """
     from gearvib.model.tvms import crack_depth_for_drop
 
     angle, cracked = _crack_args(params)
@@ -156,7 +265,30 @@ def crack_depth_from_severity(params: GearboxParams, severity: float,
 
 def severity_from_crack_depth(params: GearboxParams, depth: float,
                               load: float | None = None) -> float:
-    """δ [-] of a crack of depth q = ``depth`` [m] (PE geometry); checks the range."""
+    """δ of a crack of depth q = ``depth`` (PE geometry); checks the range.
+
+    Parameters
+    ----------
+    params : GearboxParams
+        The tooth model.
+    depth : float
+        q [m], in [0, :func:`gearvib.model.tvms.max_crack_depth`].
+    load : float, optional
+        Mesh force [N] of a tip-relieved stiffness.
+
+    Returns
+    -------
+    float
+        δ [-].
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams
+    >>> severity_from_crack_depth(GearboxParams(), 0.0)
+    0.0
+    >>> round(severity_from_crack_depth(GearboxParams(), 2e-3), 4)   # 2 mm root crack
+    0.0288
+    """
     from gearvib.model.tvms import max_crack_depth, stiffness_drop
 
     angle, cracked = _crack_args(params)
@@ -183,6 +315,24 @@ class TabulatedMesh:
     [N/m], periodic, linearly interpolated) or :meth:`from_function`
     (``f(theta) -> k`` vectorised, θ [rad]). Cell means on a grid of
     ``n_per_mesh`` cells per mesh period are what the solver uses.
+
+    Attributes
+    ----------
+    cells : ndarray (teeth · n_per_mesh,)
+        Cell means of k over one revolution of the input gear [N/m].
+    teeth : int
+        Teeth of the input gear [-].
+    n_per_mesh : int
+        Cells per mesh period [-].
+
+    Examples
+    --------
+    A table of two points per revolution, linearly interpolated (periodic):
+
+    >>> import numpy as np
+    >>> t = TabulatedMesh.from_table(np.array([0.0, np.pi]), np.array([1e8, 2e8]), 66, 8)
+    >>> round(float(t.cells.mean()) / 1e8, 6)
+    1.5
     """
 
     cells: np.ndarray
@@ -223,7 +373,38 @@ class TabulatedMesh:
 
 
 def as_tabulated(obj: Any, teeth: int, n_per_mesh: int = 256) -> TabulatedMesh | None:
-    """``None``, a :class:`TabulatedMesh`, a callable of θ or an (angle, k) pair -> table."""
+    """A user's mesh stiffness as a :class:`TabulatedMesh`.
+
+    Parameters
+    ----------
+    obj : None, TabulatedMesh, callable or (angle, k)
+        ``None`` (no user table), a table, a vectorised ``f(theta) -> k``
+        (θ [rad], k [N/m]) or a pair of arrays (angles [rad] in [0, 2π),
+        stiffness [N/m]).
+    teeth : int
+        Teeth of the input gear [-].
+    n_per_mesh : int
+        Cells per mesh period [-].
+
+    Returns
+    -------
+    TabulatedMesh or None
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        Any other kind of object (names ``mesh_stiffness``).
+
+    Examples
+    --------
+    A constant 1.5e8 N/m over a revolution of the 66-tooth gear:
+
+    >>> t = as_tabulated(lambda theta: 1.5e8 + 0.0 * theta, 66, 16)
+    >>> t.cells.shape, float(t.cells.mean())
+    ((1056,), 150000000.0)
+    >>> as_tabulated(None, 66) is None
+    True
+    """
     if obj is None or isinstance(obj, TabulatedMesh):
         return obj
     if callable(obj):
@@ -317,7 +498,20 @@ CRACK_MODELS: dict[str, ModelSpec] = {
 
 
 class WaveformWarning(UserWarning):
-    """The crack and the healthy mesh are not treated alike (docs/model.md, item 32)."""
+    """The crack and the healthy mesh are not treated alike (docs/model.md, item 32).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from gearvib.model.params import DefectParams, GearboxParams, MeshParams
+    >>> p = GearboxParams(mesh=MeshParams(stiffness_model="square"),
+    ...                   defects=DefectParams(crack_model="pulse"))
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     check_waveforms(p)
+    >>> w[0].category.__name__
+    'WaveformWarning'
+    """
 
 
 def check_waveforms(params: GearboxParams, user_table: bool = False, crack: bool = True) -> None:
@@ -329,6 +523,29 @@ def check_waveforms(params: GearboxParams, user_table: bool = False, crack: bool
     a band-limited crack on an exact mesh or with another band limit than the
     mesh's (fourier_terms != stiffness_harmonics · Z_c), and any Eqs. 9-10
     pulse on the geometric mesh (its width and depth do not follow from it).
+
+    Parameters
+    ----------
+    params : GearboxParams
+        Mesh and crack models.
+    user_table : bool
+        The healthy mesh is a user's table (exact).
+    crack : bool
+        A crack is simulated (else only the mesh is checked).
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        The geometric crack on the square-wave mesh.
+
+    Examples
+    --------
+    >>> from gearvib.model.params import GearboxParams, MeshParams
+    >>> check_waveforms(GearboxParams())   # geometric crack on the PE mesh: fine
+    >>> check_waveforms(GearboxParams(mesh=MeshParams(stiffness_model="square")))
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid crack-model = 'geometric': needs the 'potential_energy' ...
     """
     if not crack:
         return
