@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 from gearvib.errors import ParameterError, check_range
@@ -541,6 +541,7 @@ def _mill() -> LumpedParams:
     return MillDrumParams(mass=125.4, inertia=15.0)
 
 
+@documented
 @dataclass(frozen=True)
 class GearboxParams:
     """Every parameter of the gearbox model (``[gearbox]`` in the TOML config).
@@ -560,18 +561,30 @@ class GearboxParams:
     'square'
     """
 
-    input_shaft: ShaftParams = field(default_factory=InputShaftParams)
-    output_shaft: ShaftParams = field(default_factory=OutputShaftParams)
-    input_gear: GearParams = field(default_factory=_input_gear)
-    output_gear: GearParams = field(default_factory=_output_gear)
-    mesh: MeshParams = field(default_factory=MeshParams)
-    bearing: BearingParams = field(default_factory=BearingParams)
-    motor: LumpedParams = field(default_factory=_motor)
-    mill: LumpedParams = field(default_factory=_mill)
-    damping: DampingParams = field(default_factory=DampingParams)
-    defects: DefectParams = field(default_factory=DefectParams)
-    loads: LoadParams = field(default_factory=LoadParams)
-    solver: SolverParams = field(default_factory=SolverParams)
+    input_shaft: ShaftParams = param(default_factory=InputShaftParams, unit=None,
+                                     doc="The input shaft (motor end at z = 0).")
+    output_shaft: ShaftParams = param(default_factory=OutputShaftParams, unit=None,
+                                      doc="The output shaft (mill end at z = 0).")
+    input_gear: GearParams = param(default_factory=_input_gear, unit=None,
+                                   doc="Table 3 \"pinion\": 66 teeth, 1.8 kg.")
+    output_gear: GearParams = param(default_factory=_output_gear, unit=None,
+                                    doc="Table 3 \"wheel\": 59 teeth, 2.5 kg.")
+    mesh: MeshParams = param(default_factory=MeshParams, unit=None,
+                             doc="Tooth geometry and mesh stiffness.")
+    bearing: BearingParams = param(default_factory=BearingParams, unit=None,
+                                   doc="The four bearings.")
+    motor: LumpedParams = param(default_factory=_motor, unit=None,
+                                doc="Motor rotor (Table 3).")
+    mill: LumpedParams = param(default_factory=_mill, unit=None,
+                               doc="Mill drum lumped at the mill node.")
+    damping: DampingParams = param(default_factory=DampingParams, unit=None,
+                                   doc="Rayleigh damping fit.")
+    defects: DefectParams = param(default_factory=DefectParams, unit=None,
+                                  doc="Where and how the defects act.")
+    loads: LoadParams = param(default_factory=LoadParams, unit=None,
+                              doc="External torques and the mill record's use.")
+    solver: SolverParams = param(default_factory=SolverParams, unit=None,
+                                 doc="Newmark integration.")
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
