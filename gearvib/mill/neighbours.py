@@ -58,11 +58,50 @@ def _cell_index(x: float, lo: float, inv: float, n: int) -> int:
 
 @njit(cache=True)
 def bin_points(pos, lo, inv, dims, cell_start, sorted_idx, cell_of):
-    """Counting sort of points into cells (serial, O(N + cells)).
+    """Counting sort of points into the cells of a regular grid (serial, O(N + cells)).
 
-    ``lo`` (3,) [m] is the grid origin, ``inv`` 1 / cell edge [1/m], ``dims``
-    (3,) the cell counts; ``cell_start`` (n_cells + 1,) receives the offsets
-    of each cell's points in ``sorted_idx`` (N,).
+    Parameters
+    ----------
+    pos : numpy.ndarray
+        (N, 3) points [m].
+    lo : numpy.ndarray
+        (3,) grid origin [m].
+    inv : float
+        1 / cell edge [1/m].
+    dims : numpy.ndarray
+        (3,) int64 cell counts; points outside are clamped into the border cells.
+    cell_start : numpy.ndarray
+        (n_cells + 1,) int64 out: offsets of each cell's points in ``sorted_idx``.
+    sorted_idx : numpy.ndarray
+        (N,) int64 out: point ids, cell by cell, ascending within a cell.
+    cell_of : numpy.ndarray
+        (N,) int64 out: the cell of each point (x fastest, then y, z).
+
+    Returns
+    -------
+    None
+        The three output arrays are filled in place.
+
+    References
+    ----------
+    .. [1] M. P. Allen and D. J. Tildesley, *Computer Simulation of Liquids*,
+       2nd ed., Oxford University Press, 2017, §5.3 (cell lists),
+       doi:10.1093/oso/9780198803195.001.0001.
+
+    Examples
+    --------
+    Balls 0 and 1 share the cell x in [0, 0.1) m; ball 2 is two cells further:
+
+    >>> import numpy as np
+    >>> pos = np.array([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0], [0.2, 0.0, 0.0]])  # 3 balls [m]
+    >>> lo, inv, dims = np.full(3, -0.1), 10.0, np.array([4, 2, 2])  # 0.1 m cells
+    >>> cell_start, sorted_idx = np.zeros(17, np.int64), np.zeros(3, np.int64)
+    >>> cell_of = np.zeros(3, np.int64)
+    >>> bin_points(pos, lo, inv, dims, cell_start, sorted_idx, cell_of)
+    >>> cell_of.tolist(), sorted_idx.tolist()   # cell (iz * ny + iy) * nx + ix
+    ([13, 13, 15], [0, 1, 2])
+    >>> cell_start[13:].tolist()   # cell 13 holds sorted_idx[0:2], cell 15 sorted_idx[2:3]
+    [0, 2, 2, 3]
     """
     nx, ny, nz = dims[0], dims[1], dims[2]
     ncell = nx * ny * nz
@@ -103,10 +142,48 @@ def _clamp_counts(cnt, cap):
 
 def _build_ball_lists_kernel(pos, cutoff, lo, inv, dims, cell_start, sorted_idx, cell_of,
                              row_idx, row_cnt):
-    """Ids of the balls closer than ``cutoff`` [m] to each ball, into its row of
-    ``row_idx`` (N, cap) int32, count in ``row_cnt`` (N,). Returns the largest row
-    length (rows longer than the capacity are truncated: the caller must treat that
-    as an error). :func:`compact_lists` then packs the rows and carries the springs."""
+    """Ids of the balls closer than ``cutoff`` to each ball, into its row of a table.
+
+    Each ball scans the 27 cells around its own (parallel over balls;
+    ``build_ball_lists_serial`` is the one-thread clone).
+    :func:`compact_lists` then packs the rows and carries the springs.
+
+    Parameters
+    ----------
+    pos : numpy.ndarray
+        (N, 3) ball centres [m].
+    cutoff : float
+        Search distance 2r + skin [m] (at most the cell edge).
+    lo, inv, dims, cell_start, sorted_idx, cell_of
+        The grid and the binning of :func:`bin_points`.
+    row_idx : numpy.ndarray
+        (N, cap) int32 out: neighbour ids of each ball.
+    row_cnt : numpy.ndarray
+        (N,) int64 out: row lengths, clamped to ``cap``.
+
+    Returns
+    -------
+    int
+        The largest row length before clamping: above ``cap`` rows were
+        truncated and the caller must treat that as an error.
+
+    Examples
+    --------
+    With a cutoff of 55 mm only balls 0 and 1 (50 mm apart) are neighbours:
+
+    >>> import numpy as np
+    >>> pos = np.array([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0], [0.2, 0.0, 0.0]])  # 3 balls [m]
+    >>> lo, inv, dims = np.full(3, -0.1), 10.0, np.array([4, 2, 2])  # 0.1 m cells
+    >>> cell_start, sorted_idx = np.zeros(17, np.int64), np.zeros(3, np.int64)
+    >>> cell_of = np.zeros(3, np.int64)
+    >>> bin_points(pos, lo, inv, dims, cell_start, sorted_idx, cell_of)
+    >>> row_idx, row_cnt = np.zeros((3, 4), np.int32), np.zeros(3, np.int64)
+    >>> build_ball_lists_serial(pos, 0.055, lo, inv, dims, cell_start, sorted_idx, cell_of,
+    ...                         row_idx, row_cnt)
+    1
+    >>> row_cnt.tolist(), int(row_idx[0, 0]), int(row_idx[1, 0])
+    ([1, 1, 0], 1, 0)
+    """
     cap = row_idx.shape[1]
     for i in prange(pos.shape[0]):
         nx, ny, nz = dims[0], dims[1], dims[2]
@@ -155,8 +232,38 @@ build_ball_lists_serial = njit(cache=True)(
 
 @njit(cache=True)
 def bin_triangles(corners, margin, lo, inv, dims):
-    """Cells of a drum-frame grid → triangles whose bounding box, grown by
-    ``margin`` [m], touches the cell. Returns ``(cell_start, cell_tris)``."""
+    """Triangles per cell of a drum-frame grid: bounding box grown by ``margin`` touches it.
+
+    Parameters
+    ----------
+    corners : numpy.ndarray
+        (n_t, 3, 3) triangle corners [m].
+    margin : float
+        Growth of each bounding box [m] (ball radius + skin).
+    lo : numpy.ndarray
+        (3,) grid origin [m].
+    inv : float
+        1 / cell edge [1/m].
+    dims : numpy.ndarray
+        (3,) int64 cell counts.
+
+    Returns
+    -------
+    cell_start : numpy.ndarray
+        (n_cells + 1,) int64 offsets into ``cell_tris``.
+    cell_tris : numpy.ndarray
+        Triangle ids, cell by cell.
+
+    Examples
+    --------
+    One small triangle in the first cell of a 2 x 1 x 1 grid:
+
+    >>> import numpy as np
+    >>> tri = np.array([[[0.01, 0.01, 0.0], [0.05, 0.01, 0.0], [0.01, 0.05, 0.0]]])
+    >>> start, tris = bin_triangles(tri, 0.01, np.zeros(3), 10.0, np.array([2, 1, 1]))
+    >>> start.tolist(), tris.tolist()
+    ([0, 1, 1], [0])
+    """
     nx, ny, nz = dims[0], dims[1], dims[2]
     ncell = nx * ny * nz
     nt = corners.shape[0]
@@ -189,10 +296,54 @@ def bin_triangles(corners, margin, lo, inv, dims):
 
 def _build_wall_lists_kernel(pos, theta, radius, skin, length, corners, lo, inv, dims,
                              tcell_start, tcell_tris, row_idx, row_cnt):
-    """Per ball: liner triangles closer than ``radius + skin`` [m] (drum frame, drum
-    turned by ``theta`` [rad]) and the end walls within that distance, into its row
-    of ``row_idx`` (N, cap) int32 (end walls as :data:`END_WALL_LOW` /
-    :data:`END_WALL_HIGH`), count in ``row_cnt``. Returns the longest row length."""
+    """Per ball: liner triangles and end walls closer than ``radius + skin``.
+
+    Drum frame, the drum turned by ``theta``; end walls are entered as
+    :data:`END_WALL_LOW` / :data:`END_WALL_HIGH` (parallel over balls;
+    ``build_wall_lists_serial`` is the one-thread clone).
+
+    Parameters
+    ----------
+    pos : numpy.ndarray
+        (N, 3) ball centres, lab frame [m].
+    theta : float
+        Drum angle [rad].
+    radius, skin : float
+        Ball radius and Verlet skin [m].
+    length : float
+        Drum length L [m] (end walls at z = 0 and L).
+    corners : numpy.ndarray
+        (n_t, 3, 3) triangle corners, drum frame [m].
+    lo, inv, dims
+        The triangle grid [m], [1/m], [-].
+    tcell_start, tcell_tris
+        :func:`bin_triangles` of ``corners``.
+    row_idx : numpy.ndarray
+        (N, cap) int32 out: candidate ids.
+    row_cnt : numpy.ndarray
+        (N,) int64 out: row lengths, clamped to ``cap``.
+
+    Returns
+    -------
+    int
+        The longest row length before clamping.
+
+    Examples
+    --------
+    A 25 mm ball 20 mm above a triangle and 20 mm from the end wall z = 0:
+
+    >>> import numpy as np
+    >>> tri = np.array([[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.1]]])
+    >>> lo, inv, dims = np.array([-0.1, -0.1, -0.1]), 5.0, np.array([2, 2, 2])
+    >>> tcs, ttr = bin_triangles(tri, 0.03, lo, inv, dims)
+    >>> row_idx, row_cnt = np.zeros((1, 4), np.int32), np.zeros(1, np.int64)
+    >>> pos = np.array([[0.02, 0.02, 0.02]])
+    >>> build_wall_lists_serial(pos, 0.0, 0.025, 0.005, 0.4, tri, lo, inv, dims, tcs, ttr,
+    ...                         row_idx, row_cnt)
+    2
+    >>> row_idx[0, :2].tolist() == [0, END_WALL_LOW]
+    True
+    """
     cap = row_idx.shape[1]
     nx, ny, nz = dims[0], dims[1], dims[2]
     c = math.cos(theta)
@@ -238,8 +389,28 @@ build_wall_lists_serial = njit(cache=True)(
 
 @njit(cache=True)
 def list_offsets(row_cnt, off):
-    """Offsets of packed rows: ``off[0] = 0``, ``off[i + 1] = off[i] + row_cnt[i]``
-    (serial, O(N)); ``off`` has N + 1 entries."""
+    """Offsets of packed rows: ``off[0] = 0``, ``off[i + 1] = off[i] + row_cnt[i]`` (serial, O(N)).
+
+    Parameters
+    ----------
+    row_cnt : numpy.ndarray
+        (N,) row lengths.
+    off : numpy.ndarray
+        (N + 1,) int64 out: offsets.
+
+    Returns
+    -------
+    None
+        ``off`` is filled in place.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> off = np.zeros(4, np.int64)
+    >>> list_offsets(np.array([2, 0, 3]), off)
+    >>> off.tolist()
+    [0, 2, 2, 5]
+    """
     off[0] = 0
     for i in range(row_cnt.shape[0]):
         off[i + 1] = off[i] + row_cnt[i]
@@ -247,10 +418,45 @@ def list_offsets(row_cnt, off):
 
 def _compact_lists_kernel(row_idx, row_cnt, old_off, old_idx, old_xi, new_off, new_idx,
                           new_xi):
-    """Pack the rows ``row_idx[i, :row_cnt[i]]`` into ``new_idx[new_off[i]:new_off[i + 1]]``
-    (offsets from :func:`list_offsets`) and carry each entry's tangential spring
-    ``xi`` [m] from the old packed list when the same id was in ball i's old range
-    (else zero). Every ball writes only its own range (parallel, no races)."""
+    """Pack the rows into one contiguous list, carrying each entry's tangential spring.
+
+    ``row_idx[i, :row_cnt[i]]`` goes to ``new_idx[new_off[i]:new_off[i + 1]]``
+    (offsets from :func:`list_offsets`); each entry's spring ``xi`` is copied
+    from the old packed list when the same id was in ball i's old range, else
+    zero. Every ball writes only its own range (parallel, no races;
+    ``compact_lists_serial`` is the one-thread clone).
+
+    Parameters
+    ----------
+    row_idx, row_cnt : numpy.ndarray
+        (N, cap) int32 rows and (N,) int64 lengths from the list builders.
+    old_off, old_idx, old_xi : numpy.ndarray
+        The previous packed list: offsets (N + 1,), ids, springs (entries, 3) [m].
+    new_off : numpy.ndarray
+        (N + 1,) offsets of the new list.
+    new_idx, new_xi : numpy.ndarray
+        Out: ids and springs [m] of the new list.
+
+    Returns
+    -------
+    None
+        ``new_idx`` and ``new_xi`` are filled in place.
+
+    Examples
+    --------
+    Ball 0 keeps neighbour 1 (its spring carried) and gains neighbour 2 (zero spring):
+
+    >>> import numpy as np
+    >>> rows, cnt = np.array([[1, 2], [0, 0], [0, 0]], np.int32), np.array([2, 1, 1])
+    >>> old_off, old_idx = np.array([0, 1, 2, 2]), np.array([1, 0], np.int32)
+    >>> old_xi = np.array([[1e-6, 0.0, 0.0], [-1e-6, 0.0, 0.0]])
+    >>> new_off = np.zeros(4, np.int64)
+    >>> list_offsets(cnt, new_off)
+    >>> new_idx, new_xi = np.zeros(4, np.int32), np.zeros((4, 3))
+    >>> compact_lists_serial(rows, cnt, old_off, old_idx, old_xi, new_off, new_idx, new_xi)
+    >>> new_idx.tolist(), new_xi[:, 0].tolist()
+    ([1, 2, 0, 0], [1e-06, 0.0, -1e-06, 0.0])
+    """
     for i in prange(row_cnt.shape[0]):
         b = new_off[i]
         o0 = old_off[i]
