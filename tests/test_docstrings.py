@@ -1,7 +1,8 @@
 """Every public function and class of gearvib.model and gearvib.mill is documented (issue 13.4).
 
 "Public" = no leading underscore, defined in that module (not imported), a
-plain function, a class or a numba dispatcher. Each needs a numpydoc
+plain function (also behind a decorator such as ``functools.lru_cache``), a
+class or a numba dispatcher. Each needs a numpydoc
 ``Examples`` section holding a ``>>>`` line (the examples themselves run
 under ``pytest --doctest-modules gearvib``), and a ``Parameters`` section
 (``Attributes`` for a class) whenever it takes arguments.
@@ -55,8 +56,10 @@ def _public(modname):
             if getattr(func, "__module__", None) == modname:
                 yield f"{modname}.{name}", obj, func
             continue
-        if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == modname:
-            yield f"{modname}.{name}", obj, obj
+        target = inspect.unwrap(obj) if callable(obj) else obj  # functools.lru_cache etc.
+        if ((inspect.isfunction(target) or inspect.isclass(obj))
+                and getattr(target, "__module__", None) == modname):
+            yield f"{modname}.{name}", obj, target
 
 
 PUBLIC = [p for m in _modules() for p in _public(m) if p[0] not in EXCLUDED]
@@ -80,6 +83,7 @@ def test_the_walk_finds_the_package():
     assert "gearvib.model.shaft_element.timoshenko_bending_element" in names
     assert "gearvib.mill.contact.normal_force" in names  # numba dispatchers too
     assert "gearvib.mill.contact.closest_point_on_triangle" not in names  # imported
+    assert "gearvib.model.tvms.mesh_table" in names  # behind functools.lru_cache
     assert len(PUBLIC) > 120
 
 
