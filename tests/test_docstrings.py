@@ -23,7 +23,6 @@ import gearvib.model
 # Owned by other helpers while issue 13 is in progress; the lead shrinks this
 # list after merging their branches (13.1 engine registry, 13.2 kernel records).
 EXCLUDED_MODULES = {
-    "gearvib.mill.engine",  # 13.1: being rebuilt as the engine registry
 }
 EXCLUDED = {
     # 13.2: the embedded engine's kernel internals are being rewritten as records;

@@ -43,6 +43,16 @@ COMPARED = ("force_x_std [N]", "force_y_std [N]", "power [W]", "caf [N]")
 def settings_for(seed: int) -> RunSettings:
     """:data:`SETTINGS` with the packing seed ``seed`` [-].
 
+    Parameters
+    ----------
+    seed : int
+        Seed of the initial packing [-].
+
+    Returns
+    -------
+    RunSettings
+        The cross-validation settings (times [s], 10 kHz output, one thread).
+
     Examples
     --------
     >>> settings_for(2).seed, settings_for(2).duration
@@ -58,6 +68,28 @@ def figures(res: Any) -> dict[str, float]:
     draw −mean(torque)·ω [W], CAF [N], centre-of-mass angle [deg], H_f [m], mean
     ball–drum contact count [-], throughput [1/s] (machine-dependent, reported
     only).
+
+    Parameters
+    ----------
+    res : MillResult
+        A recorded run (either engine).
+
+    Returns
+    -------
+    dict
+        Figure name (with its unit) -> value.
+
+    Examples
+    --------
+    37 balls at the paper's drum (F_r = 2 %): the mean vertical drum force
+    equals minus the charge's weight:
+
+    >>> from gearvib.mill import MillScene, RunSettings, run_mill
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> f = figures(run_mill(scene, RunSettings(duration=0.1, settle_time=0.5, warmup=0.0,
+    ...                                         output_rate=1000.0)))
+    >>> f["n_balls"], round(-f["force_y_mean [N]"] / (scene.charge_mass * scene.gravity), 1)
+    (37.0, 1.0)
     """
     s = res.summary()
     f = res.force
@@ -79,6 +111,16 @@ def figures(res: Any) -> dict[str, float]:
 def ensemble(rows: list[dict[str, float]]) -> dict[str, float]:
     """Mean of each figure over the seeds (same keys and units as :func:`figures`).
 
+    Parameters
+    ----------
+    rows : list of dict
+        One :func:`figures` dict per seed.
+
+    Returns
+    -------
+    dict
+        Figure name -> mean over the seeds.
+
     Examples
     --------
     >>> ensemble([{"caf [N]": 2600.0}, {"caf [N]": 2700.0}])
@@ -90,6 +132,18 @@ def ensemble(rows: list[dict[str, float]]) -> dict[str, float]:
 def table(a: dict[str, float], b: dict[str, float], names: tuple[str, str] = ("embedded", "yade"),
           ) -> str:
     """Both engines' figures side by side, with their ratio (for failure messages).
+
+    Parameters
+    ----------
+    a, b : dict
+        Figures of the two engines (same keys and units).
+    names : tuple of str
+        Column titles of ``a`` and ``b``.
+
+    Returns
+    -------
+    str
+        One line per figure: ``a``, ``b`` and ``b / a``.
 
     Examples
     --------

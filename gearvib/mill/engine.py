@@ -39,11 +39,30 @@ def run_mill(scene: MillScene | None = None, settings: RunSettings | None = None
         :func:`gearvib.mill.engine_embedded.run_embedded`, Yade:
         :func:`gearvib.mill.yade.run_yade`).
 
+    Returns
+    -------
+    MillResult
+        The recorded drum forces [N], torques [N·m], contacts and snapshots.
+
     Raises
     ------
     gearvib.errors.ParameterError
         Unknown engine or option, bad scene/settings, before any work.
     gearvib.errors.EngineError
         Numerical blow-up (NaN, a ball outside the drum) or engine failure.
+
+    Examples
+    --------
+    37 balls at the paper's drum (F_r = 2 %), just settled: the drum carries
+    their weight, so the mean vertical drum force is −m g:
+
+    >>> from gearvib.mill import MillScene, RunSettings
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> res = run_mill(scene, RunSettings(duration=0.1, settle_time=0.5, warmup=0.0,
+    ...                                   output_rate=1000.0))
+    >>> res.engine, res.n_balls
+    ('embedded', 37)
+    >>> round(float(-res.force_y.mean() / (scene.charge_mass * scene.gravity)), 1)
+    1.0
     """
     return get_engine(engine).run(scene, settings, progress=progress, **kwargs)

@@ -68,6 +68,12 @@ class Engine:
         Suffix of the log written when ``log_path`` is given (None: no log).
     impl : object
         The engine object (``impl.run(scene, settings, progress=..., **options)``).
+
+    Examples
+    --------
+    >>> e = get_engine("embedded")
+    >>> e.name, e.log_suffix, sorted(e.options)
+    ('embedded', None, ['parallel', 'positions', 'threads'])
     """
 
     name: str
@@ -117,7 +123,15 @@ class Engine:
 # the built-in engines (light objects: the engine modules load when one runs)
 # ---------------------------------------------------------------------------
 class EmbeddedEngine:
-    """The numba engine of :mod:`gearvib.mill.engine_embedded`, in this process."""
+    """The numba engine of :mod:`gearvib.mill.engine_embedded`, in this process.
+
+    Examples
+    --------
+    >>> get_engine("embedded").impl.__class__.__name__
+    'EmbeddedEngine'
+    >>> "threads" in EmbeddedEngine.options
+    True
+    """
 
     description = "numba DEM in this process (bitwise the same result at any thread count)"
     options = MappingProxyType({
@@ -138,7 +152,15 @@ class EmbeddedEngine:
 
 
 class YadeEngine:
-    """Debian's Yade as a subprocess (:func:`gearvib.mill.yade.run_yade`)."""
+    """Debian's Yade as a subprocess (:func:`gearvib.mill.yade.run_yade`).
+
+    Examples
+    --------
+    Declaring an engine imports nothing of it; Yade itself is found only when it runs:
+
+    >>> YadeEngine.log_suffix, "timeout" in YadeEngine.options
+    ('.yade.log', True)
+    """
 
     description = "Yade (external program, subprocess; docs/yade.md)"
     options = MappingProxyType({
@@ -208,6 +230,16 @@ def register_engine(name: str, engine: Any, *, replace: bool = False) -> None:
 def unregister_engine(name: str) -> None:
     """Remove ``name`` from the registry (the built-ins too; tests use it to clean up).
 
+    Parameters
+    ----------
+    name : str
+        A registered engine name.
+
+    Raises
+    ------
+    gearvib.errors.ParameterError
+        ``name`` is not registered.
+
     Examples
     --------
     >>> register_engine("again", EmbeddedEngine())
@@ -246,6 +278,16 @@ def _load(name: str, target: Any) -> Any:
 
 def get_engine(name: str) -> Engine:
     """The registered engine ``name`` (its module-level object loaded if needed).
+
+    Parameters
+    ----------
+    name : str
+        A registered engine name (the ``--engine`` value).
+
+    Returns
+    -------
+    Engine
+        Its name, description, options, log suffix and object.
 
     Raises
     ------
