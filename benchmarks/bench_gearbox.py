@@ -19,12 +19,23 @@ Shaft models (issue 9 item 6): ``simulate`` of 2 s at 20 kHz (crack 30 %,
 default sub-stepping), best of 3 in this process, with the default unreduced
 Timoshenko shafts (40 DOF) against the condensed ``timoshenko_guyan`` (24 DOF,
 the model of every earlier timing); goal: within 2.5x.
-Run: ``.venv/bin/python benchmarks/bench_gearbox.py``
+
+Kernel refactor (issue 13 item 2: ``_newmark_kernel`` takes records instead of
+22 positional arguments): ``--kernel-only`` runs only :func:`kernel_refactor`,
+``simulate`` of 2 s at 20 kHz (crack 30 %) with the kernel at 7908aa1
+(``benchmarks/_baseline/newmark_7908aa1.py``) and the current one, alternated,
+best of ``--repeats``; it checks that the responses are bitwise equal and
+prints the time ratio (goal: within 5 %).
+Run: ``.venv/bin/python benchmarks/bench_gearbox.py [--kernel-only] [--repeats 5]``
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib
+import os
 import resource
+import sys
 import time
 import tracemalloc
 from dataclasses import replace
@@ -35,6 +46,8 @@ from gearvib.model import GearboxParams, simulate
 from gearvib.model.newmark import initial_acceleration, newmark_reference
 from gearvib.model.params import InputShaftParams, OutputShaftParams, SolverParams
 from gearvib.model.simulate import prepare, solve
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 DURATION, FS = 10.0, 20000.0
 BASELINE_STEPS = 20000
@@ -57,7 +70,58 @@ def shaft_model_speed(repeat: int = 3) -> dict[str, float]:
     return out
 
 
+def kernel_refactor(repeat: int = 5) -> dict[str, float]:
+    """Best-of-``repeat`` wall time [s] of the Newmark loop of ``simulate`` (2 s,
+    20 kHz, crack 0.3, its ``info["wall_time_s"]``) with the Newmark kernel at
+    7908aa1 (``old``) and the current one (``new``), alternated in this process;
+    raises if the responses are not bitwise equal."""
+    from _baseline import load
+
+    sim = importlib.import_module("gearvib.model.simulate")  # the module, not the function
+
+    old = load("newmark_7908aa1").newmark
+    new = sim.newmark
+    kw = dict(rpm=500.0, duration=2.0, fs=FS, crack=0.3, eccentricity=1e-6)
+    p = GearboxParams()
+    walls: dict[str, list[float]] = {"old": [], "new": []}
+    resp = {}
+    try:
+        for fn in (old, new):  # compile / warm
+            sim.newmark = fn
+            simulate(p, duration=0.01, fs=FS)
+        for _ in range(repeat):
+            for name, fn in (("old", old), ("new", new)):
+                sim.newmark = fn
+                resp[name] = simulate(p, **kw)
+                walls[name].append(resp[name].info["wall_time_s"])  # the Newmark loop
+    finally:
+        sim.newmark = new
+    for field in ("displacement", "acceleration"):
+        if not np.array_equal(getattr(resp["old"], field), getattr(resp["new"], field)):
+            raise AssertionError(f"kernel refactor changed simulate's {field}")
+    return {"old": min(walls["old"]), "new": min(walls["new"])}
+
+
+def print_kernel_refactor(repeat: int) -> None:
+    """Print :func:`kernel_refactor`'s timings, ratio and the load average."""
+    load0 = os.getloadavg()[0]
+    t = kernel_refactor(repeat)
+    print(f"  newmark kernel refactor, Newmark loop of simulate 2 s at 20 kHz, best of "
+          f"{repeat} "
+          f"(alternated): 7908aa1 {t['old']:.3f} s, current {t['new']:.3f} s -> ratio "
+          f"new/old {t['new'] / t['old']:.3f} (bitwise equal responses; load average "
+          f"{load0:.1f} -> {os.getloadavg()[0]:.1f})")
+
+
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--kernel-only", action="store_true",
+                    help="only the Newmark-kernel refactor check (old vs new kernel)")
+    ap.add_argument("--repeats", type=int, default=5)
+    args = ap.parse_args()
+    if args.kernel_only:
+        print_kernel_refactor(args.repeats)
+        return
     one_step = replace(GearboxParams(), solver=SolverParams(max_step=1.0 / FS, settle_time=0.0))
     kw = dict(rpm=500.0, duration=DURATION, fs=FS, crack=0.3, eccentricity=1e-6)
     simulate(one_step, duration=0.01, fs=FS)  # compile / load the numba cache
@@ -119,6 +183,7 @@ def main() -> None:
     print(f"  shaft models, simulate 2 s at 20 kHz (best of 3): condensed "
           f"{sm['timoshenko_guyan']:.3f} s, unreduced {sm['timoshenko']:.3f} s -> "
           f"{ratio:.2f}x [{'ok' if ratio <= 2.5 else 'MISSED'} <= 2.5x]")
+    print_kernel_refactor(args.repeats)
 
 
 if __name__ == "__main__":

@@ -58,3 +58,36 @@ def test_the_checker_sees_a_forbidden_import(tmp_path):
     f = tmp_path / "x.py"
     f.write_text("def f():\n    from gearvib.cli.common import progress\n")
     assert "gearvib.cli.common" in _imports(f)
+
+
+#: most positional parameters (positional-only + regular) a function may take (issue 13)
+MAX_POSITIONAL = 20
+
+
+def _wide_functions(path: Path, limit: int = MAX_POSITIONAL) -> list[str]:
+    """``file:line name (n positional)`` for every function of ``path`` with more than
+    ``limit`` positional parameters (nested functions and lambdas included)."""
+    tree = ast.parse(path.read_text())
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            n = len(node.args.posonlyargs) + len(node.args.args)
+            if n > limit:
+                name = getattr(node, "name", "<lambda>")
+                out.append(f"{path}:{node.lineno} {name} ({n} positional parameters)")
+    return out
+
+
+def test_no_function_takes_more_than_20_positional_parameters():
+    # kernels pass their state as a few records grouped by meaning (issue 13, item 2)
+    bad = [w for f in sorted(PKG.rglob("*.py")) for w in _wide_functions(f)]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_checker_counts_positional_parameters(tmp_path):
+    f = tmp_path / "x.py"
+    names = ", ".join(f"a{i}" for i in range(20))
+    f.write_text(f"def ok({names}, *, k=1, **kw):\n    pass\n"
+                 f"def wide(p, /, {names}):\n    pass\n")
+    bad = _wide_functions(f)
+    assert len(bad) == 1 and "wide (21 positional parameters)" in bad[0]

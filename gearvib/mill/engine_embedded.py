@@ -61,6 +61,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -107,36 +108,532 @@ SURFACE_ANGLE = math.radians(30.0)
 #: Verlet skin as a fraction of the ball diameter [-]
 SKIN_FRACTION = 0.1
 
-# indices into the float parameter vector
+# indices into the float parameter vector ``DemSystem.fp`` (the fields of :class:`Contact`)
 _R, _KN, _KS, _CNB, _CTB, _CNW, _CTW, _MUB, _MUW, _MUR, _L = range(11)
 
 
-def _ball_forces_kernel(pos, vel, angvel, theta, omega, fp, nb_off, nb_idx, nb_xi,
-                wl_off, wl_idx, wl_xi, corners, tri_vid,
-                wc_slot, wc_kind, wc_q, wc_d, wc_on,
-                dt, inv_m, inv_i, gx, gy, gz, fix_rot, vel_new, angvel_new,
-                fdsh, fden, tdsh, tden, fabs, ncw, ncb, flying, apex, landed):
+# ---------------------------------------------------------------------------
+# kernel records (layout and units: module docstring, "Kernel records")
+# ---------------------------------------------------------------------------
+class Contact(NamedTuple):
+    """Contact law (Eqs. 14–15) and drum length: ``DemSystem.fp`` as a record."""
+
+    r: float  #: ball radius [m]
+    kn: float  #: normal stiffness K_n [N/m]
+    ks: float  #: tangential stiffness K_s [N/m]
+    cnb: float  #: ball–ball normal damping η_n [N·s/m]
+    ctb: float  #: ball–ball tangential damping η_s [N·s/m]
+    cnw: float  #: ball–wall normal damping η_n [N·s/m]
+    ctw: float  #: ball–wall tangential damping η_s [N·s/m]
+    mub: float  #: ball–ball friction coefficient μ [-]
+    muw: float  #: ball–wall friction coefficient μ [-]
+    mur: float  #: rolling friction coefficient [-]
+    length: float  #: drum length L: end walls at z = 0 and z = L [m]
+
+
+class Stepping(NamedTuple):
+    """Time step, drum motion and the balls' common constants."""
+
+    dt: float  #: time step [s]
+    omega: float  #: drum speed once it turns [rad/s]
+    rot_start: int  #: global step from which the drum turns [-]
+    gx: float  #: gravity, x [m/s²]
+    gy: float  #: gravity, y [m/s²]
+    gz: float  #: gravity, z [m/s²]
+    inv_m: float  #: 1 / ball mass [1/kg]
+    inv_i: float  #: 1 / ball moment of inertia [1/(kg·m²)]
+    fix_rot: bool  #: the balls' rotation is blocked
+    skin: float  #: Verlet skin [m]
+    bound_r: float  #: radius a ball centre must stay within [m]
+
+
+class Balls(NamedTuple):
+    """Kinematic state of the N balls (lab frame)."""
+
+    pos: np.ndarray  #: (N, 3) centres x(t) [m]
+    vel: np.ndarray  #: (N, 3) velocities v(t − dt/2) [m/s]
+    angvel: np.ndarray  #: (N, 3) angular velocities ω(t − dt/2) [rad/s]
+    vel_new: np.ndarray  #: (N, 3) v(t + dt/2), written by the force kernel [m/s]
+    angvel_new: np.ndarray  #: (N, 3) ω(t + dt/2), written by the force kernel [rad/s]
+
+
+class BallLoads(NamedTuple):
+    """Per-ball results of the last step: shares of the drum load, contacts, flights.
+
+    The shares (``fdsh`` … ``fabs``) are written only for balls with a wall
+    contact (``ncw > 0``); the recorder reads them only for those.
+    """
+
+    fdsh: np.ndarray  #: (N, 3) force of the ball on the shell (liner) [N]
+    fden: np.ndarray  #: (N, 3) force of the ball on the end walls [N]
+    tdsh: np.ndarray  #: (N,) torque about +z of that force on the shell [N·m]
+    tden: np.ndarray  #: (N,) the same on the end walls [N·m]
+    fabs: np.ndarray  #: (N,) sum of the wall-contact force magnitudes [N]
+    ncw: np.ndarray  #: (N,) int32 wall contacts [-]
+    ncb: np.ndarray  #: (N,) int32 ball contacts [-]
+    flying: np.ndarray  #: (N,) bool: the ball touches nothing
+    apex: np.ndarray  #: (N,) highest y of the current flight [m]
+    landed: np.ndarray  #: (N,) drop height of a flight that ended this step, else −1 [m]
+
+
+class PackedList(NamedTuple):
+    """One packed (CSR-like) contact-candidate list with its tangential springs.
+
+    Ball i's entries are ``off[i]:off[i + 1]``; ``idx`` holds ball ids (ball–ball
+    list) or liner triangle ids, −1 (end wall z = 0), −2 (z = L) (wall list).
+    """
+
+    off: np.ndarray  #: (N + 1,) int64 offsets [-]
+    idx: np.ndarray  #: (capacity,) int32 ids [-]
+    xi: np.ndarray  #: (capacity, 3) tangential spring elongations ξ (Eq. 15) [m]
+
+
+class ListRows(NamedTuple):
+    """Unpacked rows the list builders fill before packing."""
+
+    nb_row: np.ndarray  #: (N, MAX_BALL_NEIGHBOURS) int32 ball ids [-]
+    nb_rcnt: np.ndarray  #: (N,) int64 entries per row [-]
+    wl_row: np.ndarray  #: (N, n_wall) int32 wall ids [-]
+    wl_rcnt: np.ndarray  #: (N,) int64 entries per row [-]
+
+
+class WallScratch(NamedTuple):
+    """Per-thread scratch of the one-contact-per-patch grouping (row = thread id)."""
+
+    slot: np.ndarray  #: (T, n_wall) int64 slot of the candidate in the ball's wall list [-]
+    kind: np.ndarray  #: (T, n_wall) int64 state (0 open, 1 kept, −1 dropped; 3 end wall) [-]
+    q: np.ndarray  #: (T, n_wall, 3) closest point, drum frame [m]
+    d: np.ndarray  #: (T, n_wall) distance centre–closest point [m]
+    on: np.ndarray  #: (T, n_wall) bool: the list slot's spring is in use this step
+
+
+class Liner(NamedTuple):
+    """The liner triangles (static in the drum frame) and their grid."""
+
+    corners: np.ndarray  #: (M, 3, 3) triangle corners, drum frame [m]
+    tri_vid: np.ndarray  #: (M, 3) vertex ids of the triangles [-]
+    lo: np.ndarray  #: (3,) grid origin [m]
+    inv: float  #: 1 / cell size [1/m]
+    dims: np.ndarray  #: (3,) int64 cells per axis [-]
+    cell_start: np.ndarray  #: (cells + 1,) int64 offsets into ``cell_tris`` [-]
+    cell_tris: np.ndarray  #: triangle ids per cell [-]
+
+
+class BallGrid(NamedTuple):
+    """Cell grid of the balls (lab frame) of the list rebuilds."""
+
+    lo: np.ndarray  #: (3,) grid origin [m]
+    inv: float  #: 1 / cell size [1/m]
+    dims: np.ndarray  #: (3,) int64 cells per axis [-]
+    cell_start: np.ndarray  #: (cells + 1,) int64 offsets into ``sorted_idx`` [-]
+    sorted_idx: np.ndarray  #: (N,) int64 ball ids sorted by cell [-]
+    cell_of: np.ndarray  #: (N,) int64 cell of each ball [-]
+
+
+class Moved(NamedTuple):
+    """Displacements since the last list build, and the blow-up flags."""
+
+    ref_lab: np.ndarray  #: (N, 3) centres at the last build, lab frame [m]
+    ref_cs: np.ndarray  #: (2,) cosine and sine of the drum angle at that build [-]
+    disp2: np.ndarray  #: (N,) squared displacement since then (lab or drum frame) [m²]
+    bad: np.ndarray  #: (N,) bool: not finite or outside the drum
+
+
+class Recording(NamedTuple):
+    """The recorder's buffers (:class:`Recorder`): sums over the steps of a sample."""
+
+    start: int  #: global step of the first recorded step [-]
+    sps: int  #: steps per sample [-]
+    fsh: np.ndarray  #: (S, 3) force on the shell [N]
+    fen: np.ndarray  #: (S, 3) force on the end walls [N]
+    tsh: np.ndarray  #: (S,) torque about +z on the shell [N·m]
+    ten: np.ndarray  #: (S,) torque about +z on the end walls [N·m]
+    fabs: np.ndarray  #: (S,) sum of the wall-contact force magnitudes [N]
+    ncw: np.ndarray  #: (S,) int64 wall contacts [-]
+    ncb: np.ndarray  #: (S,) int64 ball contacts (each pair twice) [-]
+    flights: np.ndarray  #: (F,) drop heights of the finished flights [m]
+    counters: np.ndarray  #: (2,) [number of flights, largest drop [m]]
+    min_drop: float  #: smallest drop counted as a flight [m]
+
+
+# ---------------------------------------------------------------------------
+# force kernel: one ball's contacts, in small inlined pieces
+# ---------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _ball_pair(law, dt, pos, vel, angvel, xi, k, j, bi, acc):
+    """Ball–ball contact of ball i (state ``bi`` = centre [m], velocity [m/s],
+    angular velocity [rad/s]) with ball ``j`` (slot ``k`` of i's list, spring
+    ``xi[k]`` [m]); ``law`` = (r [m], K_n, K_s [N/m], η_n, η_s [N·s/m], μ,
+    μ_roll [-]). Returns the force and torque sums on i, ``acc`` = (fx, fy,
+    fz [N], tx, ty, tz [N·m]) plus this contact's share, and whether they touch
+    (apart: the spring is cleared). Both balls of a pair evaluate it in exactly
+    mirrored arithmetic (opposite forces to round-off)."""
+    r, kn, ks, cn, ct, mu, mur = law
+    pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
+    fx, fy, fz, tx, ty, tz = acc
+    dx = pos[j, 0] - pix
+    dy = pos[j, 1] - piy
+    dz = pos[j, 2] - piz
+    d2 = dx * dx + dy * dy + dz * dz
+    if d2 >= 4.0 * r * r or d2 == 0.0:
+        xi[k, 0] = 0.0
+        xi[k, 1] = 0.0
+        xi[k, 2] = 0.0
+        return fx, fy, fz, tx, ty, tz, False
+    d = math.sqrt(d2)
+    nx = dx / d
+    ny = dy / d
+    nz = dz / d
+    overlap = 2.0 * r - d
+    sx = r * wix + r * angvel[j, 0]
+    sy = r * wiy + r * angvel[j, 1]
+    sz = r * wiz + r * angvel[j, 2]
+    vrx = (vix - vel[j, 0]) + (sy * nz - sz * ny)
+    vry = (viy - vel[j, 1]) + (sz * nx - sx * nz)
+    vrz = (viz - vel[j, 2]) + (sx * ny - sy * nx)
+    vn = vrx * nx + vry * ny + vrz * nz
+    fn = normal_force(kn, cn, overlap, vn)
+    vtx = vrx - vn * nx
+    vty = vry - vn * ny
+    vtz = vrz - vn * nz
+    f0, f1, f2, x0, x1, x2, _ = tangential_force(
+        xi[k, 0], xi[k, 1], xi[k, 2], nx, ny, nz,
+        vtx, vty, vtz, ks, ct, mu, fn, dt)
+    xi[k, 0] = x0
+    xi[k, 1] = x1
+    xi[k, 2] = x2
+    fx += f0 - fn * nx
+    fy += f1 - fn * ny
+    fz += f2 - fn * nz
+    # torque on i: (r n) x F_t
+    tx += r * (ny * f2 - nz * f1)
+    ty += r * (nz * f0 - nx * f2)
+    tz += r * (nx * f1 - ny * f0)
+    if mur > 0.0 and fn > 0.0:
+        wx = wix - angvel[j, 0]
+        wy = wiy - angvel[j, 1]
+        wz = wiz - angvel[j, 2]
+        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if wn > 0.0:
+            m = mur * r * fn / wn
+            tx -= m * wx
+            ty -= m * wy
+            tz -= m * wz
+    return fx, fy, fz, tx, ty, tz, True
+
+
+@njit(cache=True, inline="always")
+def _end_wall_point(t, px, py, length):
+    """Closest point [m] of end wall ``t`` (−1: z = 0, −2: z = ``length`` [m]) to
+    the centre (px, py, ·) [m] (drum frame)."""
+    if t == -1:
+        return px, py, 0.0
+    return px, py, length
+
+
+@njit(cache=True, inline="always")
+def _facet_point(corners, t, px, py, pz):
+    """Closest point [m] of liner triangle ``t`` (``corners`` [m]) to the centre
+    (px, py, pz) [m] (drum frame): on its face, an edge or a vertex."""
+    qx, qy, qz, _reg = closest_point_on_triangle(
+        px, py, pz, corners[t, 0, 0], corners[t, 0, 1], corners[t, 0, 2],
+        corners[t, 1, 0], corners[t, 1, 1], corners[t, 1, 2],
+        corners[t, 2, 0], corners[t, 2, 1], corners[t, 2, 2])
+    return qx, qy, qz
+
+
+@njit(cache=True, inline="always")
+def _wall_candidates(r, length, px, py, pz, idx, w0, cnt, corners, slot, kind, q, dist, tid):
+    """Every wall candidate ``idx[w0:w0 + cnt]`` within reach (distance < r [m]) of
+    the centre (px, py, pz) [m] (drum frame; end walls at z = 0 and ``length``
+    [m]): its list slot, closest point [m] and distance [m] into row ``tid`` of
+    the scratch (:class:`WallScratch`); returns how many."""
+    ncand = 0
+    for k in range(cnt):
+        t = idx[w0 + k]
+        if t < 0:
+            qx, qy, qz = _end_wall_point(t, px, py, length)
+        else:
+            qx, qy, qz = _facet_point(corners, t, px, py, pz)
+        dd2 = (px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2
+        if dd2 >= r * r or dd2 == 0.0:
+            continue
+        slot[tid, ncand] = k
+        kind[tid, ncand] = 0
+        q[tid, ncand, 0] = qx
+        q[tid, ncand, 1] = qy
+        q[tid, ncand, 2] = qz
+        dist[tid, ncand] = math.sqrt(dd2)
+        ncand += 1
+    return ncand
+
+
+@njit(cache=True, inline="always")
+def _one_contact_per_patch(px, py, pz, slot, kind, q, dist, tid, ncand, idx, w0, cos_patch):
+    """One contact per smooth surface patch: keep the deepest of the ``ncand``
+    candidates, drop every other one whose normal is within the angle of cosine
+    ``cos_patch`` of it, repeat; the kept ones are packed to the front of row
+    ``tid`` of the scratch (kind 3: an end wall, 0: a facet). Returns their number."""
+    for _rep in range(ncand):
+        best = -1
+        for a in range(ncand):
+            if kind[tid, a] == 0 and (best < 0 or dist[tid, a] < dist[tid, best]):
+                best = a
+        if best < 0:
+            break
+        kind[tid, best] = 1
+        db = dist[tid, best]
+        bx0 = (px - q[tid, best, 0]) / db
+        by0 = (py - q[tid, best, 1]) / db
+        bz0 = (pz - q[tid, best, 2]) / db
+        for a in range(ncand):
+            if kind[tid, a] == 0:
+                da = dist[tid, a]
+                cosang = (bx0 * (px - q[tid, a, 0]) + by0 * (py - q[tid, a, 1])
+                          + bz0 * (pz - q[tid, a, 2])) / da
+                if cosang > cos_patch:
+                    kind[tid, a] = -1
+    nac = 0
+    for a in range(ncand):
+        if kind[tid, a] == 1:
+            slot[tid, nac] = slot[tid, a]
+            kind[tid, nac] = 3 if idx[w0 + slot[tid, a]] < 0 else 0
+            q[tid, nac, 0] = q[tid, a, 0]
+            q[tid, nac, 1] = q[tid, a, 1]
+            q[tid, nac, 2] = q[tid, a, 2]
+            dist[tid, nac] = dist[tid, a]
+            nac += 1
+    return nac
+
+
+@njit(cache=True, inline="always")
+def _carry_springs(slot, on, tid, nac, cnt, idx, xi, w0):
+    """A contact that moved to a neighbouring facet keeps its tangential spring:
+    a kept contact with no spring takes the spring [m] of a list slot of the same
+    kind (facet / end wall) that is not in contact this step."""
+    for a in range(nac):
+        k = slot[tid, a]
+        on[tid, k] = True
+    for a in range(nac):
+        k = slot[tid, a]
+        if xi[w0 + k, 0] == 0.0 and xi[w0 + k, 1] == 0.0 and xi[w0 + k, 2] == 0.0:
+            for kk in range(cnt):
+                if not on[tid, kk] and (xi[w0 + kk, 0] != 0.0
+                                        or xi[w0 + kk, 1] != 0.0
+                                        or xi[w0 + kk, 2] != 0.0):
+                    if (idx[w0 + kk] < 0) == (idx[w0 + k] < 0):
+                        xi[w0 + k, 0] = xi[w0 + kk, 0]
+                        xi[w0 + k, 1] = xi[w0 + kk, 1]
+                        xi[w0 + k, 2] = xi[w0 + kk, 2]
+                        xi[w0 + kk, 0] = 0.0
+                        xi[w0 + kk, 1] = 0.0
+                        xi[w0 + kk, 2] = 0.0
+                        break
+
+
+@njit(cache=True, inline="always")
+def _ball_wall(law, dt, omega, cs, p, bi, slot, kind, q, dist, on, tid, a, xi, w0, acc, sh):
+    """Kept wall contact ``a`` (row ``tid`` of the scratch arrays of
+    :class:`WallScratch`) of ball i, ``law`` as in :func:`_ball_pair`: centre ``p`` in
+    the drum frame [m], state ``bi`` (lab frame, as in :func:`_ball_pair`), drum
+    angle of cosine/sine ``cs`` turning at ``omega`` [rad/s]. Returns ``acc``
+    (force [N] and torque [N·m] sums on the ball) and ``sh`` (the ball's load on
+    the drum: force on the shell (3) and on the end walls (3) [N], their torques
+    about +z [N·m], and the sum of the force magnitudes [N]) with this contact
+    added; updates its spring in ``xi`` [m]."""
+    r, kn, ks, cn, ct, mu, mur = law
+    c, s = cs
+    px, py, pz = p
+    pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
+    fx, fy, fz, tx, ty, tz = acc
+    sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum = sh
+    k = slot[tid, a]
+    dd = dist[tid, a]
+    qdx = q[tid, a, 0]
+    qdy = q[tid, a, 1]
+    qdz = q[tid, a, 2]
+    ndx = (px - qdx) / dd
+    ndy = (py - qdy) / dd
+    ndz = (pz - qdz) / dd
+    # to the lab frame
+    nx = c * ndx - s * ndy
+    ny = s * ndx + c * ndy
+    nz = ndz
+    qx = c * qdx - s * qdy
+    qy = s * qdx + c * qdy
+    overlap = r - dd
+    # velocity of the ball's contact point (lever -r n) minus the wall's
+    lx = -r * nx
+    ly = -r * ny
+    lz = -r * nz
+    vrx = vix + (wiy * lz - wiz * ly) + omega * qy
+    vry = viy + (wiz * lx - wix * lz) - omega * qx
+    vrz = viz + (wix * ly - wiy * lx)
+    vdot = vrx * nx + vry * ny + vrz * nz
+    fn = normal_force(kn, cn, overlap, -vdot)  # overlap rate = -vdot
+    vtx = vrx - vdot * nx
+    vty = vry - vdot * ny
+    vtz = vrz - vdot * nz
+    f0, f1, f2, x0, x1, x2, _ = tangential_force(
+        xi[w0 + k, 0], xi[w0 + k, 1], xi[w0 + k, 2], nx, ny, nz,
+        vtx, vty, vtz, ks, ct, mu, fn, dt)
+    xi[w0 + k, 0] = x0
+    xi[w0 + k, 1] = x1
+    xi[w0 + k, 2] = x2
+    on[tid, k] = True
+    bx = fn * nx + f0
+    by = fn * ny + f1
+    bz = fn * nz + f2
+    fx += bx
+    fy += by
+    fz += bz
+    tx += ly * f2 - lz * f1
+    ty += lz * f0 - lx * f2
+    tz += lx * f1 - ly * f0
+    if mur > 0.0 and fn > 0.0:
+        wx = wix
+        wy = wiy
+        wz = wiz - omega
+        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if wn > 0.0:
+            m = mur * r * fn / wn
+            tx -= m * wx
+            ty -= m * wy
+            tz -= m * wz
+    # on the drum: -F at q; torque about +z
+    tq = qx * (-by) - qy * (-bx)
+    fsum += math.sqrt(bx * bx + by * by + bz * bz)
+    if kind[tid, a] == 3:
+        efx -= bx
+        efy -= by
+        efz -= bz
+        etz += tq
+    else:
+        sfx -= bx
+        sfy -= by
+        sfz -= bz
+        stz += tq
+    return (fx, fy, fz, tx, ty, tz,
+            sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum)
+
+
+@njit(cache=True, inline="always")
+def _release_springs(on, tid, cnt, xi, w0):
+    """Clear the springs [m] of the ``cnt`` wall-list slots not in contact this step."""
+    for k in range(cnt):
+        if not on[tid, k]:
+            xi[w0 + k, 0] = 0.0
+            xi[w0 + k, 1] = 0.0
+            xi[w0 + k, 2] = 0.0
+
+
+@njit(cache=True, inline="always")
+def _new_velocities(vel_new, angvel_new, i, bi, acc, kin, fix_rot):
+    """Eq. 16, velocities of ball i: v(t + dt/2) = v(t − dt/2) + a(t) dt from the
+    force and torque sums ``acc`` [N, N·m] and ``kin`` = (dt [s], 1/m [1/kg],
+    1/I [1/(kg·m²)], gravity x, y, z [m/s²]) (the same arithmetic as a separate
+    pass; fused so that the forces never go through memory)."""
+    pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
+    fx, fy, fz, tx, ty, tz = acc
+    dt, inv_m, inv_i, gx, gy, gz = kin
+    vel_new[i, 0] = vix + (fx * inv_m + gx) * dt
+    vel_new[i, 1] = viy + (fy * inv_m + gy) * dt
+    vel_new[i, 2] = viz + (fz * inv_m + gz) * dt
+    if fix_rot:
+        angvel_new[i, 0] = wix
+        angvel_new[i, 1] = wiy
+        angvel_new[i, 2] = wiz
+    else:
+        angvel_new[i, 0] = wix + tx * inv_i * dt
+        angvel_new[i, 1] = wiy + ty * inv_i * dt
+        angvel_new[i, 2] = wiz + tz * inv_i * dt
+
+
+@njit(cache=True, inline="always")
+def _store_shares(fdsh, fden, tdsh, tden, fabs, i, nac, sh):
+    """Ball i's drum-load shares ``sh`` (as returned by :func:`_ball_wall`) into
+    the arrays ``fdsh``, ``fden`` [N], ``tdsh``, ``tden`` [N·m], ``fabs`` [N] of
+    :class:`BallLoads`; written only with a wall contact (``nac > 0``)."""
+    sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum = sh
+    if nac > 0:
+        fdsh[i, 0] = sfx
+        fdsh[i, 1] = sfy
+        fdsh[i, 2] = sfz
+        fden[i, 0] = efx
+        fden[i, 1] = efy
+        fden[i, 2] = efz
+        tdsh[i] = stz
+        tden[i] = etz
+        fabs[i] = fsum
+
+
+@njit(cache=True, inline="always")
+def _track_flight(flying, apex, landed, i, ncontacts, y):
+    """Ball i's free flight: it starts when the ball at height ``y`` [m] touches
+    nothing (``ncontacts`` = 0) and ends at its next contact, with the drop
+    height apex − y [m] in ``landed`` (else −1)."""
+    landed[i] = -1.0
+    if flying[i]:
+        if ncontacts > 0:
+            landed[i] = apex[i] - y
+            flying[i] = False
+        elif y > apex[i]:
+            apex[i] = y
+    elif ncontacts == 0:
+        flying[i] = True
+        apex[i] = y
+
+
+def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
     """Contact forces and torques on every ball, turned at once into its new
-    (half-step) velocities ``vel_new``, ``angvel_new`` (Eq. 16, first half; gravity
-    ``(gx, gy, gz)`` [m/s²], ``inv_m`` [1/kg], ``inv_i`` [1/(kg m²)]), and each
-    ball's share of the drum force, in parallel over balls (no races: every ball
-    writes its own rows; ``vel``/``angvel`` are only read). The shares ``fdsh`` ...
-    ``fabs`` are written only for balls with a wall contact (``ncw > 0``): the
-    others' are zero, and the recorder skips them."""
-    r = fp[_R]
-    kn = fp[_KN]
-    ks = fp[_KS]
-    cnb = fp[_CNB]
-    ctb = fp[_CTB]
-    cnw = fp[_CNW]
-    ctw = fp[_CTW]
-    mub = fp[_MUB]
-    muw = fp[_MUW]
-    mur = fp[_MUR]
-    length = fp[_L]
+    (half-step) velocities ``balls.vel_new``, ``balls.angvel_new`` (Eq. 16, first
+    half), and each ball's share of the drum load into ``out``, in parallel over
+    balls (no races: every ball writes its own rows; ``balls.vel``/``angvel`` are
+    only read).
+
+    ``cp`` :class:`Contact`, ``sp`` :class:`Stepping`, drum angle ``theta`` [rad]
+    and speed ``omega`` [rad/s] (0 before it starts), ``balls`` :class:`Balls`,
+    ``nb``/``wl`` the ball–ball and ball–wall :class:`PackedList`, ``liner``
+    :class:`Liner`, ``sc`` :class:`WallScratch`, ``out`` :class:`BallLoads`.
+
+    Every record field is read into a local before the ``prange`` loop, and the
+    helpers get arrays as plain arguments (tuples only of scalars): with numba
+    0.68 a store into an array reached inside a parallel loop through a
+    NamedTuple attribute, or through a tuple unpacked there, is lost (the serial
+    kernel is unaffected; ``tests/mill/test_kernel_reference.py`` catches it).
+    """
+    pos, vel, angvel, vel_new, angvel_new = balls[0], balls[1], balls[2], balls[3], balls[4]
+    nb_off = nb.off
+    nb_idx = nb.idx
+    nb_xi = nb.xi
+    wl_off = wl.off
+    wl_idx = wl.idx
+    wl_xi = wl.xi
+    corners = liner.corners
+    slot = sc.slot
+    kind = sc.kind
+    wq = sc.q
+    wd = sc.d
+    won = sc.on
+    fdsh = out.fdsh
+    fden = out.fden
+    tdsh = out.tdsh
+    tden = out.tden
+    fabs = out.fabs
+    ncw = out.ncw
+    ncb = out.ncb
+    flying = out.flying
+    apex = out.apex
+    landed = out.landed
+    r = cp.r
+    length = cp.length
+    law_b = (r, cp.kn, cp.ks, cp.cnb, cp.ctb, cp.mub, cp.mur)
+    law_w = (r, cp.kn, cp.ks, cp.cnw, cp.ctw, cp.muw, cp.mur)
+    dt = sp.dt
+    kin = (dt, sp.inv_m, sp.inv_i, sp.gx, sp.gy, sp.gz)
+    fix_rot = sp.fix_rot
     c = math.cos(theta)
     s = math.sin(theta)
-    d2c = 4.0 * r * r
     cos_patch = math.cos(SURFACE_ANGLE)
     for i in prange(pos.shape[0]):
         # ball i's state in locals (the stores into the lists below could alias it
@@ -144,15 +641,8 @@ def _ball_forces_kernel(pos, vel, angvel, theta, omega, fp, nb_off, nb_idx, nb_x
         pix = pos[i, 0]
         piy = pos[i, 1]
         piz = pos[i, 2]
-        vix = vel[i, 0]
-        viy = vel[i, 1]
-        viz = vel[i, 2]
-        wix = angvel[i, 0]
-        wiy = angvel[i, 1]
-        wiz = angvel[i, 2]
-        rwix = r * wix
-        rwiy = r * wiy
-        rwiz = r * wiz
+        bi = (pix, piy, piz, vel[i, 0], vel[i, 1], vel[i, 2],
+              angvel[i, 0], angvel[i, 1], angvel[i, 2])
         fx = 0.0
         fy = 0.0
         fz = 0.0
@@ -162,56 +652,10 @@ def _ball_forces_kernel(pos, vel, angvel, theta, omega, fp, nb_off, nb_idx, nb_x
         nbc = 0
         # ---------------- ball-ball ----------------
         for k in range(nb_off[i], nb_off[i + 1]):
-            j = nb_idx[k]
-            dx = pos[j, 0] - pix
-            dy = pos[j, 1] - piy
-            dz = pos[j, 2] - piz
-            d2 = dx * dx + dy * dy + dz * dz
-            if d2 >= d2c or d2 == 0.0:
-                nb_xi[k, 0] = 0.0
-                nb_xi[k, 1] = 0.0
-                nb_xi[k, 2] = 0.0
-                continue
-            nbc += 1
-            d = math.sqrt(d2)
-            nx = dx / d
-            ny = dy / d
-            nz = dz / d
-            overlap = 2.0 * r - d
-            sx = rwix + r * angvel[j, 0]
-            sy = rwiy + r * angvel[j, 1]
-            sz = rwiz + r * angvel[j, 2]
-            vrx = (vix - vel[j, 0]) + (sy * nz - sz * ny)
-            vry = (viy - vel[j, 1]) + (sz * nx - sx * nz)
-            vrz = (viz - vel[j, 2]) + (sx * ny - sy * nx)
-            vn = vrx * nx + vry * ny + vrz * nz
-            fn = normal_force(kn, cnb, overlap, vn)
-            vtx = vrx - vn * nx
-            vty = vry - vn * ny
-            vtz = vrz - vn * nz
-            f0, f1, f2, x0, x1, x2, _ = tangential_force(
-                nb_xi[k, 0], nb_xi[k, 1], nb_xi[k, 2], nx, ny, nz,
-                vtx, vty, vtz, ks, ctb, mub, fn, dt)
-            nb_xi[k, 0] = x0
-            nb_xi[k, 1] = x1
-            nb_xi[k, 2] = x2
-            fx += f0 - fn * nx
-            fy += f1 - fn * ny
-            fz += f2 - fn * nz
-            # torque on i: (r n) x F_t
-            tx += r * (ny * f2 - nz * f1)
-            ty += r * (nz * f0 - nx * f2)
-            tz += r * (nx * f1 - ny * f0)
-            if mur > 0.0 and fn > 0.0:
-                wx = wix - angvel[j, 0]
-                wy = wiy - angvel[j, 1]
-                wz = wiz - angvel[j, 2]
-                wn = math.sqrt(wx * wx + wy * wy + wz * wz)
-                if wn > 0.0:
-                    m = mur * r * fn / wn
-                    tx -= m * wx
-                    ty -= m * wy
-                    tz -= m * wz
+            fx, fy, fz, tx, ty, tz, hit = _ball_pair(
+                law_b, dt, pos, vel, angvel, nb_xi, k, nb_idx[k], bi, (fx, fy, fz, tx, ty, tz))
+            if hit:
+                nbc += 1
         # ---------------- ball-wall ----------------
         w0 = wl_off[i]  # ball i's candidates: wl_idx[w0:w0 + cnt]
         cnt = wl_off[i + 1] - w0
@@ -228,205 +672,35 @@ def _ball_forces_kernel(pos, vel, angvel, theta, omega, fp, nb_off, nb_idx, nb_x
         etz = 0.0
         fsum = 0.0
         for k in range(cnt):
-            wc_on[tid, k] = False
+            won[tid, k] = False
         if cnt > 0:
             px = c * pix + s * piy
             py = -s * pix + c * piy
             pz = piz
-            # every candidate within reach: closest point and distance
-            ncand = 0
-            for k in range(cnt):
-                t = wl_idx[w0 + k]
-                if t < 0:
-                    if t == -1:
-                        qx = px
-                        qy = py
-                        qz = 0.0
-                    else:
-                        qx = px
-                        qy = py
-                        qz = length
-                else:
-                    qx, qy, qz, _reg = closest_point_on_triangle(
-                        px, py, pz, corners[t, 0, 0], corners[t, 0, 1], corners[t, 0, 2],
-                        corners[t, 1, 0], corners[t, 1, 1], corners[t, 1, 2],
-                        corners[t, 2, 0], corners[t, 2, 1], corners[t, 2, 2])
-                dd2 = (px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2
-                if dd2 >= r * r or dd2 == 0.0:
-                    continue
-                wc_slot[tid, ncand] = k
-                wc_kind[tid, ncand] = 0
-                wc_q[tid, ncand, 0] = qx
-                wc_q[tid, ncand, 1] = qy
-                wc_q[tid, ncand, 2] = qz
-                wc_d[tid, ncand] = math.sqrt(dd2)
-                ncand += 1
-            # one contact per smooth surface patch: take the deepest candidate, drop
-            # every other one whose normal is within SURFACE_ANGLE of it, repeat
-            for _rep in range(ncand):
-                best = -1
-                for a in range(ncand):
-                    if wc_kind[tid, a] == 0 and (best < 0 or wc_d[tid, a] < wc_d[tid, best]):
-                        best = a
-                if best < 0:
-                    break
-                wc_kind[tid, best] = 1
-                db = wc_d[tid, best]
-                bx0 = (px - wc_q[tid, best, 0]) / db
-                by0 = (py - wc_q[tid, best, 1]) / db
-                bz0 = (pz - wc_q[tid, best, 2]) / db
-                for a in range(ncand):
-                    if wc_kind[tid, a] == 0:
-                        da = wc_d[tid, a]
-                        cosang = (bx0 * (px - wc_q[tid, a, 0]) + by0 * (py - wc_q[tid, a, 1])
-                                  + bz0 * (pz - wc_q[tid, a, 2])) / da
-                        if cosang > cos_patch:
-                            wc_kind[tid, a] = -1
-            nac = 0
-            for a in range(ncand):
-                if wc_kind[tid, a] == 1:
-                    wc_slot[tid, nac] = wc_slot[tid, a]
-                    wc_kind[tid, nac] = 3 if wl_idx[w0 + wc_slot[tid, a]] < 0 else 0
-                    wc_q[tid, nac, 0] = wc_q[tid, a, 0]
-                    wc_q[tid, nac, 1] = wc_q[tid, a, 1]
-                    wc_q[tid, nac, 2] = wc_q[tid, a, 2]
-                    wc_d[tid, nac] = wc_d[tid, a]
-                    nac += 1
-            # a contact that moved to a neighbouring facet keeps its tangential spring
+            ncand = _wall_candidates(r, length, px, py, pz, wl_idx, w0, cnt, corners,
+                                     slot, kind, wq, wd, tid)
+            nac = _one_contact_per_patch(px, py, pz, slot, kind, wq, wd, tid, ncand, wl_idx,
+                                         w0, cos_patch)
+            _carry_springs(slot, won, tid, nac, cnt, wl_idx, wl_xi, w0)
             for a in range(nac):
-                k = wc_slot[tid, a]
-                wc_on[tid, k] = True
-            for a in range(nac):
-                k = wc_slot[tid, a]
-                if wl_xi[w0 + k, 0] == 0.0 and wl_xi[w0 + k, 1] == 0.0 and wl_xi[w0 + k, 2] == 0.0:
-                    for kk in range(cnt):
-                        if not wc_on[tid, kk] and (wl_xi[w0 + kk, 0] != 0.0
-                                                   or wl_xi[w0 + kk, 1] != 0.0
-                                                   or wl_xi[w0 + kk, 2] != 0.0):
-                            if (wl_idx[w0 + kk] < 0) == (wl_idx[w0 + k] < 0):
-                                wl_xi[w0 + k, 0] = wl_xi[w0 + kk, 0]
-                                wl_xi[w0 + k, 1] = wl_xi[w0 + kk, 1]
-                                wl_xi[w0 + k, 2] = wl_xi[w0 + kk, 2]
-                                wl_xi[w0 + kk, 0] = 0.0
-                                wl_xi[w0 + kk, 1] = 0.0
-                                wl_xi[w0 + kk, 2] = 0.0
-                                break
-            for a in range(nac):
-                k = wc_slot[tid, a]
-                dd = wc_d[tid, a]
-                qdx = wc_q[tid, a, 0]
-                qdy = wc_q[tid, a, 1]
-                qdz = wc_q[tid, a, 2]
-                ndx = (px - qdx) / dd
-                ndy = (py - qdy) / dd
-                ndz = (pz - qdz) / dd
-                # to the lab frame
-                nx = c * ndx - s * ndy
-                ny = s * ndx + c * ndy
-                nz = ndz
-                qx = c * qdx - s * qdy
-                qy = s * qdx + c * qdy
-                qz = qdz
-                overlap = r - dd
-                # velocity of the ball's contact point (lever -r n) minus the wall's
-                lx = -r * nx
-                ly = -r * ny
-                lz = -r * nz
-                vrx = vix + (wiy * lz - wiz * ly) + omega * qy
-                vry = viy + (wiz * lx - wix * lz) - omega * qx
-                vrz = viz + (wix * ly - wiy * lx)
-                vdot = vrx * nx + vry * ny + vrz * nz
-                fn = normal_force(kn, cnw, overlap, -vdot)  # overlap rate = -vdot
-                vtx = vrx - vdot * nx
-                vty = vry - vdot * ny
-                vtz = vrz - vdot * nz
-                f0, f1, f2, x0, x1, x2, _ = tangential_force(
-                    wl_xi[w0 + k, 0], wl_xi[w0 + k, 1], wl_xi[w0 + k, 2], nx, ny, nz,
-                    vtx, vty, vtz, ks, ctw, muw, fn, dt)
-                wl_xi[w0 + k, 0] = x0
-                wl_xi[w0 + k, 1] = x1
-                wl_xi[w0 + k, 2] = x2
-                wc_on[tid, k] = True
-                bx = fn * nx + f0
-                by = fn * ny + f1
-                bz = fn * nz + f2
-                fx += bx
-                fy += by
-                fz += bz
-                tx += ly * f2 - lz * f1
-                ty += lz * f0 - lx * f2
-                tz += lx * f1 - ly * f0
-                if mur > 0.0 and fn > 0.0:
-                    wx = wix
-                    wy = wiy
-                    wz = wiz - omega
-                    wn = math.sqrt(wx * wx + wy * wy + wz * wz)
-                    if wn > 0.0:
-                        m = mur * r * fn / wn
-                        tx -= m * wx
-                        ty -= m * wy
-                        tz -= m * wz
-                # on the drum: -F at q; torque about +z
-                tq = qx * (-by) - qy * (-bx)
-                fsum += math.sqrt(bx * bx + by * by + bz * bz)
-                if wc_kind[tid, a] == 3:
-                    efx -= bx
-                    efy -= by
-                    efz -= bz
-                    etz += tq
-                else:
-                    sfx -= bx
-                    sfy -= by
-                    sfz -= bz
-                    stz += tq
-            for k in range(cnt):
-                if not wc_on[tid, k]:
-                    wl_xi[w0 + k, 0] = 0.0
-                    wl_xi[w0 + k, 1] = 0.0
-                    wl_xi[w0 + k, 2] = 0.0
-        # Eq. 16, velocities: v(t + dt/2) = v(t - dt/2) + a(t) dt (the same arithmetic
-        # as a separate pass; fused here so that the forces never go through memory)
-        vel_new[i, 0] = vix + (fx * inv_m + gx) * dt
-        vel_new[i, 1] = viy + (fy * inv_m + gy) * dt
-        vel_new[i, 2] = viz + (fz * inv_m + gz) * dt
-        if fix_rot:
-            angvel_new[i, 0] = wix
-            angvel_new[i, 1] = wiy
-            angvel_new[i, 2] = wiz
-        else:
-            angvel_new[i, 0] = wix + tx * inv_i * dt
-            angvel_new[i, 1] = wiy + ty * inv_i * dt
-            angvel_new[i, 2] = wiz + tz * inv_i * dt
-        if nac > 0:
-            fdsh[i, 0] = sfx
-            fdsh[i, 1] = sfy
-            fdsh[i, 2] = sfz
-            fden[i, 0] = efx
-            fden[i, 1] = efy
-            fden[i, 2] = efz
-            tdsh[i] = stz
-            tden[i] = etz
-            fabs[i] = fsum
+                (fx, fy, fz, tx, ty, tz,
+                 sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum) = _ball_wall(
+                    law_w, dt, omega, (c, s), (px, py, pz), bi, slot, kind, wq, wd, won, tid,
+                    a, wl_xi, w0, (fx, fy, fz, tx, ty, tz),
+                    (sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum))
+            _release_springs(won, tid, cnt, wl_xi, w0)
+        _new_velocities(vel_new, angvel_new, i, bi, (fx, fy, fz, tx, ty, tz), kin, fix_rot)
+        # ---------------- drum-load shares, counts, free flights ----------------
+        _store_shares(fdsh, fden, tdsh, tden, fabs, i, nac,
+                      (sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum))
         ncw[i] = nac
         ncb[i] = nbc
-        # ---------------- free flights ----------------
-        y = piy
-        landed[i] = -1.0
-        if flying[i]:
-            if nac + nbc > 0:
-                landed[i] = apex[i] - y
-                flying[i] = False
-            elif y > apex[i]:
-                apex[i] = y
-        elif nac + nbc == 0:
-            flying[i] = True
-            apex[i] = y
+        _track_flight(flying, apex, landed, i, nac + nbc, piy)
 
 
 ball_forces_parallel = njit(cache=True, parallel=True)(_ball_forces_kernel)
 ball_forces_serial = njit(cache=True)(
     _serial_clone(_ball_forces_kernel, "ball_forces_serial"))
-
 
 
 @njit(cache=True)
@@ -437,157 +711,184 @@ def _drum_angle(step, rot_start, omega, dt):
 
 
 @njit(cache=True)
-def _advance(n_steps, step0, rot_start, omega, dt, fp, gx, gy, gz, inv_m, inv_i, fix_rot,
-             skin, bound_r, force_rebuild, par,
-             pos, vel, angvel, vel2, angvel2,
-             nb_row, nb_rcnt, nb_off, nb_idx, nb_xi, nb_off2, nb_idx2, nb_xi2,
-             wl_row, wl_rcnt, wl_off, wl_idx, wl_xi, wl_off2, wl_idx2, wl_xi2,
-             wc_slot, wc_kind, wc_q, wc_d, wc_on,
-             corners, tri_vid, tlo, tinv, tdims, tcell_start, tcell_tris,
-             blo, binv, bdims, cell_start, sorted_idx, cell_of,
-             ref_lab, ref_cs, disp2, bad,
-             fdsh, fden, tdsh, tden, fabs, ncw, ncb, flying, apex, landed,
-             rec_start, sps, out_fsh, out_fen, out_tsh, out_ten, out_fabs, out_ncw, out_ncb,
-             flights, counters, min_drop):
-    """Integrate ``n_steps`` steps from global step ``step0``. Returns
-    ``(status, ball, steps_done, rebuilds, swapped, vswapped, need)``; status 0 ok, 1 a
-    ball blew up or left the drum, 2 a neighbour list overflowed. ``counters`` =
-    [n_flights, max_drop]. The packed lists are double-buffered (``*_off/_idx/_xi``
-    the current, ``*2`` the spare), and so are the velocities (``vel``/``angvel``
-    and ``vel2``/``angvel2``): ``swapped`` (``vswapped``) is True when the current
-    lists (velocities) are, on return, in the arrays passed as the spare; ``need``:
-    the lists must be rebuilt before the next step (a ball moved more than half the
-    skin in the last one), so that a call's last step hands its pending rebuild on."""
-    n = pos.shape[0]
-    length = fp[_L]
-    r = fp[_R]
+def _rebuild_lists(par, cp, skin, theta, pos, grid, liner, rows, lists, moved):
+    """Rebuild the Verlet lists at drum angle ``theta`` [rad] (skin [m]): bin the
+    balls, fill the rows, pack them into the spare lists of ``lists`` =
+    (ball–ball current, spare, ball–wall current, spare) carrying the springs, and
+    note the reference positions in ``moved``. Returns ``(status, count)``: status
+    0 ok, 2 (3) a ball has ``count`` ball (wall) candidates, more than the rows
+    hold (nothing packed then)."""
+    nb, nb2, wl, wl2 = lists
+    r = cp.r
+    length = cp.length
+    bin_points(pos, grid.lo, grid.inv, grid.dims, grid.cell_start, grid.sorted_idx,
+               grid.cell_of)
+    if par:
+        lb = build_ball_lists_parallel(pos, 2.0 * r + skin, grid.lo, grid.inv, grid.dims,
+                                       grid.cell_start, grid.sorted_idx, grid.cell_of,
+                                       rows.nb_row, rows.nb_rcnt)
+        lw = build_wall_lists_parallel(pos, theta, r, skin, length, liner.corners, liner.lo,
+                                       liner.inv, liner.dims, liner.cell_start,
+                                       liner.cell_tris, rows.wl_row, rows.wl_rcnt)
+    else:
+        lb = build_ball_lists_serial(pos, 2.0 * r + skin, grid.lo, grid.inv, grid.dims,
+                                     grid.cell_start, grid.sorted_idx, grid.cell_of,
+                                     rows.nb_row, rows.nb_rcnt)
+        lw = build_wall_lists_serial(pos, theta, r, skin, length, liner.corners, liner.lo,
+                                     liner.inv, liner.dims, liner.cell_start,
+                                     liner.cell_tris, rows.wl_row, rows.wl_rcnt)
+    if lb > rows.nb_row.shape[1]:
+        return 2, lb
+    if lw > rows.wl_row.shape[1]:
+        return 3, lw
+    # pack the rows into the spare lists, carrying the springs (the caller swaps)
+    list_offsets(rows.nb_rcnt, nb2.off)
+    list_offsets(rows.wl_rcnt, wl2.off)
+    if par:
+        compact_lists_parallel(rows.nb_row, rows.nb_rcnt, nb.off, nb.idx, nb.xi,
+                               nb2.off, nb2.idx, nb2.xi)
+        compact_lists_parallel(rows.wl_row, rows.wl_rcnt, wl.off, wl.idx, wl.xi,
+                               wl2.off, wl2.idx, wl2.xi)
+    else:
+        compact_lists_serial(rows.nb_row, rows.nb_rcnt, nb.off, nb.idx, nb.xi,
+                             nb2.off, nb2.idx, nb2.xi)
+        compact_lists_serial(rows.wl_row, rows.wl_rcnt, wl.off, wl.idx, wl.xi,
+                             wl2.off, wl2.idx, wl2.xi)
+    ref_lab = moved.ref_lab
+    for i in range(pos.shape[0]):
+        ref_lab[i, 0] = pos[i, 0]
+        ref_lab[i, 1] = pos[i, 1]
+        ref_lab[i, 2] = pos[i, 2]
+    moved.ref_cs[0] = math.cos(theta)  # the drum frame of the reference positions
+    moved.ref_cs[1] = math.sin(theta)
+    return 0, 0
+
+
+@njit(cache=True)
+def _collect(st, out, moved, rec):
+    """The serial, fixed-order pass after step ``st``: the blow-up check, the
+    largest squared displacement since the last build [m²], and (while ``st`` is
+    recorded) the sums of the drum loads, contact counts and finished flights into
+    ``rec``. Returns ``(bad_ball, max_disp2)``; ``bad_ball`` −1 if none (else the
+    pass stopped there, nothing added to the samples)."""
+    bad = moved.bad
+    disp2 = moved.disp2
+    counters = rec.counters
+    flights = rec.flights
+    ncw = out.ncw
+    n_samples = rec.fsh.shape[0]
+    recording = st >= rec.start and (st - rec.start) // rec.sps < n_samples
+    sm = (st - rec.start) // rec.sps
+    a0 = 0.0
+    a1 = 0.0
+    a2 = 0.0
+    b0 = 0.0
+    b1 = 0.0
+    b2 = 0.0
+    ts = 0.0
+    te = 0.0
+    fa = 0.0
+    nw = 0
+    nbb = 0
+    maxd = 0.0
+    for i in range(bad.shape[0]):
+        if bad[i]:
+            return i, maxd
+        if disp2[i] > maxd:
+            maxd = disp2[i]
+        if recording:
+            if ncw[i] > 0:  # the others' shares are zero (and not written)
+                a0 += out.fdsh[i, 0]
+                a1 += out.fdsh[i, 1]
+                a2 += out.fdsh[i, 2]
+                b0 += out.fden[i, 0]
+                b1 += out.fden[i, 1]
+                b2 += out.fden[i, 2]
+                ts += out.tdsh[i]
+                te += out.tden[i]
+                fa += out.fabs[i]
+            nw += ncw[i]
+            nbb += out.ncb[i]
+            h = out.landed[i]
+            if h > rec.min_drop:
+                if h > counters[1]:
+                    counters[1] = h
+                nf = int(counters[0])
+                if nf < flights.shape[0]:
+                    flights[nf] = h
+                counters[0] += 1.0
+    if recording:
+        rec.fsh[sm, 0] += a0
+        rec.fsh[sm, 1] += a1
+        rec.fsh[sm, 2] += a2
+        rec.fen[sm, 0] += b0
+        rec.fen[sm, 1] += b1
+        rec.fen[sm, 2] += b2
+        rec.tsh[sm] += ts
+        rec.ten[sm] += te
+        rec.fabs[sm] += fa
+        rec.ncw[sm] = nw
+        rec.ncb[sm] = nbb
+    return -1, maxd
+
+
+@njit(cache=True)
+def _advance(n_steps, step0, force_rebuild, par, sp, cp, balls, out, lists, rows, sc,
+             liner, grid, moved, rec):
+    """Integrate ``n_steps`` steps from global step ``step0`` (records: module
+    docstring; ``lists`` = (ball–ball current, spare, ball–wall current, spare)
+    :class:`PackedList`; ``force_rebuild``: rebuild the lists first; ``par``: the
+    parallel kernels). Returns ``(status, ball, steps_done, rebuilds, swapped,
+    vswapped, need)``; status 0 ok, 1 a ball blew up or left the drum, 2 (3) a
+    ball (wall) list overflowed. The packed lists are double-buffered, and so are
+    the velocities (``balls.vel``/``angvel`` and ``vel_new``/``angvel_new``):
+    ``swapped`` (``vswapped``) is True when the current lists (velocities) are, on
+    return, in the arrays passed as the spare; ``need``: the lists must be rebuilt
+    before the next step (a ball moved more than half the skin in the last one),
+    so that a call's last step hands its pending rebuild on."""
+    pos, vel, angvel, vel2, angvel2 = balls
+    nb, nb2, wl, wl2 = lists
+    r = cp.r
+    length = cp.length
+    dt = sp.dt
     need = force_rebuild
-    half2 = 0.25 * skin * skin
-    n_samples = out_fsh.shape[0]
+    half2 = 0.25 * sp.skin * sp.skin
     rebuilds = 0
     swaps = 0
     vswaps = 0
     for k in range(n_steps):
         st = step0 + k
-        theta = _drum_angle(st, rot_start, omega, dt)
-        om = omega if st >= rot_start else 0.0
+        theta = _drum_angle(st, sp.rot_start, sp.omega, dt)
+        om = sp.omega if st >= sp.rot_start else 0.0
         if need:
             rebuilds += 1
-            bin_points(pos, blo, binv, bdims, cell_start, sorted_idx, cell_of)
-            if par:
-                lb = build_ball_lists_parallel(pos, 2.0 * r + skin, blo, binv, bdims, cell_start,
-                                               sorted_idx, cell_of, nb_row, nb_rcnt)
-                lw = build_wall_lists_parallel(pos, theta, r, skin, length, corners, tlo, tinv,
-                                               tdims, tcell_start, tcell_tris, wl_row, wl_rcnt)
-            else:
-                lb = build_ball_lists_serial(pos, 2.0 * r + skin, blo, binv, bdims, cell_start,
-                                             sorted_idx, cell_of, nb_row, nb_rcnt)
-                lw = build_wall_lists_serial(pos, theta, r, skin, length, corners, tlo, tinv,
-                                             tdims, tcell_start, tcell_tris, wl_row, wl_rcnt)
-            if lb > nb_row.shape[1]:
-                return 2, lb, k, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, True
-            if lw > wl_row.shape[1]:
-                return 3, lw, k, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, True
-            # pack the rows into the spare lists, carrying the springs, then swap
-            list_offsets(nb_rcnt, nb_off2)
-            list_offsets(wl_rcnt, wl_off2)
-            if par:
-                compact_lists_parallel(nb_row, nb_rcnt, nb_off, nb_idx, nb_xi,
-                                       nb_off2, nb_idx2, nb_xi2)
-                compact_lists_parallel(wl_row, wl_rcnt, wl_off, wl_idx, wl_xi,
-                                       wl_off2, wl_idx2, wl_xi2)
-            else:
-                compact_lists_serial(nb_row, nb_rcnt, nb_off, nb_idx, nb_xi,
-                                     nb_off2, nb_idx2, nb_xi2)
-                compact_lists_serial(wl_row, wl_rcnt, wl_off, wl_idx, wl_xi,
-                                     wl_off2, wl_idx2, wl_xi2)
-            nb_off, nb_off2 = nb_off2, nb_off
-            nb_idx, nb_idx2 = nb_idx2, nb_idx
-            nb_xi, nb_xi2 = nb_xi2, nb_xi
-            wl_off, wl_off2 = wl_off2, wl_off
-            wl_idx, wl_idx2 = wl_idx2, wl_idx
-            wl_xi, wl_xi2 = wl_xi2, wl_xi
+            status, count = _rebuild_lists(par, cp, sp.skin, theta, pos, grid, liner, rows,
+                                           (nb, nb2, wl, wl2), moved)
+            if status != 0:
+                return status, count, k, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, True
+            nb, nb2 = nb2, nb
+            wl, wl2 = wl2, wl
             swaps += 1
-            for i in range(n):
-                ref_lab[i, 0] = pos[i, 0]
-                ref_lab[i, 1] = pos[i, 1]
-                ref_lab[i, 2] = pos[i, 2]
-            ref_cs[0] = math.cos(theta)  # the drum frame of the reference positions
-            ref_cs[1] = math.sin(theta)
             need = False
-        theta_next = _drum_angle(st + 1, rot_start, omega, dt)
+        theta_next = _drum_angle(st + 1, sp.rot_start, sp.omega, dt)
+        b = Balls(pos, vel, angvel, vel2, angvel2)
         if par:
-            ball_forces_parallel(pos, vel, angvel, theta, om, fp, nb_off, nb_idx, nb_xi,
-                                 wl_off, wl_idx, wl_xi, corners, tri_vid,
-                                 wc_slot, wc_kind, wc_q, wc_d, wc_on,
-                                 dt, inv_m, inv_i, gx, gy, gz, fix_rot, vel2, angvel2,
-                                 fdsh, fden, tdsh, tden, fabs, ncw, ncb, flying, apex, landed)
-            leapfrog_parallel(pos, vel2, angvel2, dt, theta_next, ref_lab, ref_cs[0],
-                              ref_cs[1], disp2, bad, bound_r, 2.0 * r, length)
+            ball_forces_parallel(cp, sp, theta, om, b, nb, wl, liner, sc, out)
+            leapfrog_parallel(pos, vel2, angvel2, dt, theta_next, moved.ref_lab,
+                              moved.ref_cs[0], moved.ref_cs[1], moved.disp2, moved.bad,
+                              sp.bound_r, 2.0 * r, length)
         else:
-            ball_forces_serial(pos, vel, angvel, theta, om, fp, nb_off, nb_idx, nb_xi,
-                               wl_off, wl_idx, wl_xi, corners, tri_vid,
-                               wc_slot, wc_kind, wc_q, wc_d, wc_on,
-                               dt, inv_m, inv_i, gx, gy, gz, fix_rot, vel2, angvel2,
-                               fdsh, fden, tdsh, tden, fabs, ncw, ncb, flying, apex, landed)
-            leapfrog_serial(pos, vel2, angvel2, dt, theta_next, ref_lab, ref_cs[0],
-                            ref_cs[1], disp2, bad, bound_r, 2.0 * r, length)
+            ball_forces_serial(cp, sp, theta, om, b, nb, wl, liner, sc, out)
+            leapfrog_serial(pos, vel2, angvel2, dt, theta_next, moved.ref_lab,
+                            moved.ref_cs[0], moved.ref_cs[1], moved.disp2, moved.bad,
+                            sp.bound_r, 2.0 * r, length)
         # the new velocities are the current ones from here on
         vel, vel2 = vel2, vel
         angvel, angvel2 = angvel2, angvel
         vswaps += 1
-        recording = st >= rec_start and (st - rec_start) // sps < n_samples
-        sm = (st - rec_start) // sps
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        b0 = 0.0
-        b1 = 0.0
-        b2 = 0.0
-        ts = 0.0
-        te = 0.0
-        fa = 0.0
-        nw = 0
-        nbb = 0
-        maxd = 0.0
-        for i in range(n):
-            if bad[i]:
-                return 1, i, k, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, True
-            if disp2[i] > maxd:
-                maxd = disp2[i]
-            if recording:
-                if ncw[i] > 0:  # the others' shares are zero (and not written)
-                    a0 += fdsh[i, 0]
-                    a1 += fdsh[i, 1]
-                    a2 += fdsh[i, 2]
-                    b0 += fden[i, 0]
-                    b1 += fden[i, 1]
-                    b2 += fden[i, 2]
-                    ts += tdsh[i]
-                    te += tden[i]
-                    fa += fabs[i]
-                nw += ncw[i]
-                nbb += ncb[i]
-                h = landed[i]
-                if h > min_drop:
-                    if h > counters[1]:
-                        counters[1] = h
-                    nf = int(counters[0])
-                    if nf < flights.shape[0]:
-                        flights[nf] = h
-                    counters[0] += 1.0
-        if recording:
-            out_fsh[sm, 0] += a0
-            out_fsh[sm, 1] += a1
-            out_fsh[sm, 2] += a2
-            out_fen[sm, 0] += b0
-            out_fen[sm, 1] += b1
-            out_fen[sm, 2] += b2
-            out_tsh[sm] += ts
-            out_ten[sm] += te
-            out_fabs[sm] += fa
-            out_ncw[sm] = nw
-            out_ncb[sm] = nbb
+        bad_ball, maxd = _collect(st, out, moved, rec)
+        if bad_ball >= 0:
+            return 1, bad_ball, k, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, True
         if maxd > half2:
             need = True
     return 0, -1, n_steps, rebuilds, swaps % 2 == 1, vswaps % 2 == 1, need
@@ -779,6 +1080,40 @@ def make_system(scene, positions: np.ndarray, *, dt: float,
                      arrays=a)
 
 
+def _kernel_records(system: DemSystem, rec: Recorder) -> tuple:
+    """The records :func:`_advance` takes after its four scalars, built from
+    ``system`` (its ``arrays`` dict holds the buffers) and the recorder ``rec``:
+    (:class:`Stepping`, :class:`Contact`, :class:`Balls`, :class:`BallLoads`, the
+    four :class:`PackedList` (ball–ball current, spare, ball–wall current,
+    spare), :class:`ListRows`, :class:`WallScratch`, :class:`Liner`,
+    :class:`BallGrid`, :class:`Moved`, :class:`Recording`). The scalars are cast
+    to one type each, so that numba compiles one signature."""
+    a = system.arrays
+    g = system.gravity
+    sp = Stepping(dt=float(system.dt), omega=float(system.omega),
+                  rot_start=int(system.rot_start), gx=float(g[0]), gy=float(g[1]),
+                  gz=float(g[2]), inv_m=1.0 / system.mass, inv_i=1.0 / system.inertia,
+                  fix_rot=bool(system.fix_rotation), skin=float(system.skin),
+                  bound_r=float(system.bound_r))
+    cp = Contact(*(float(x) for x in system.fp))
+    balls = Balls(system.pos, system.vel, system.angvel, a["vel2"], a["angvel2"])
+    out = BallLoads(a["fdsh"], a["fden"], a["tdsh"], a["tden"], a["fabs"], a["ncw"], a["ncb"],
+                    a["flying"], a["apex"], a["landed"])
+    lists = tuple(PackedList(a[f"{p}_off{s}"], a[f"{p}_idx{s}"], a[f"{p}_xi{s}"])
+                  for p in ("nb", "wl") for s in ("", "2"))
+    rows = ListRows(a["nb_row"], a["nb_rcnt"], a["wl_row"], a["wl_rcnt"])
+    sc = WallScratch(a["wc_slot"], a["wc_kind"], a["wc_q"], a["wc_d"], a["wc_on"])
+    liner = Liner(a["corners"], a["tri_vid"], a["tlo"], float(a["tinv"]), a["tdims"],
+                  a["tcell_start"], a["tcell_tris"])
+    grid = BallGrid(a["blo"], float(a["binv"]), a["bdims"], a["cell_start"], a["sorted_idx"],
+                    a["cell_of"])
+    moved = Moved(a["ref_lab"], a["ref_cs"], a["disp2"], a["bad"])
+    recording = Recording(int(rec.start_step), int(rec.steps_per_sample), rec.fsh, rec.fen,
+                          rec.tsh, rec.ten, rec.fabs, rec.ncw, rec.ncb, rec.flights,
+                          rec.counters, float(rec.min_drop))
+    return sp, cp, balls, out, lists, rows, sc, liner, grid, moved, recording
+
+
 def advance(system: DemSystem, n_steps: int, recorder: Recorder | None = None) -> None:
     """Integrate ``n_steps`` steps in place; raise :class:`EngineError` on a blow-up."""
     if n_steps <= 0:
@@ -786,23 +1121,8 @@ def advance(system: DemSystem, n_steps: int, recorder: Recorder | None = None) -
     rec = recorder if recorder is not None else _NO_RECORDER
     a = system.arrays
     st, ball, done, nreb, swapped, vswapped, need = _advance(
-        int(n_steps), system.step, system.rot_start, system.omega, system.dt, system.fp,
-        system.gravity[0], system.gravity[1], system.gravity[2], 1.0 / system.mass,
-        1.0 / system.inertia, system.fix_rotation, system.skin, system.bound_r,
-        system.need_rebuild, system.parallel,
-        system.pos, system.vel, system.angvel, a["vel2"], a["angvel2"],
-        a["nb_row"], a["nb_rcnt"], a["nb_off"], a["nb_idx"], a["nb_xi"], a["nb_off2"],
-        a["nb_idx2"], a["nb_xi2"],
-        a["wl_row"], a["wl_rcnt"], a["wl_off"], a["wl_idx"], a["wl_xi"], a["wl_off2"],
-        a["wl_idx2"], a["wl_xi2"],
-        a["wc_slot"], a["wc_kind"], a["wc_q"], a["wc_d"], a["wc_on"],
-        a["corners"], a["tri_vid"], a["tlo"], a["tinv"], a["tdims"], a["tcell_start"],
-        a["tcell_tris"], a["blo"], a["binv"], a["bdims"], a["cell_start"], a["sorted_idx"],
-        a["cell_of"], a["ref_lab"], a["ref_cs"], a["disp2"], a["bad"],
-        a["fdsh"], a["fden"], a["tdsh"], a["tden"], a["fabs"], a["ncw"], a["ncb"],
-        a["flying"], a["apex"], a["landed"],
-        rec.start_step, rec.steps_per_sample, rec.fsh, rec.fen, rec.tsh, rec.ten, rec.fabs,
-        rec.ncw, rec.ncb, rec.flights, rec.counters, rec.min_drop)
+        int(n_steps), int(system.step), bool(system.need_rebuild), bool(system.parallel),
+        *_kernel_records(system, rec))
     if vswapped:  # keep the caller's arrays (and their identity) current
         system.vel[:] = a["vel2"]
         system.angvel[:] = a["angvel2"]

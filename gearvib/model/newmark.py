@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -63,10 +64,53 @@ def newmark_constants(dt: float, gamma: float = 0.5, beta: float = 0.25) -> tupl
     return a0, a1, a2, a3, a4, a5
 
 
+class _Operators(NamedTuple):
+    """The step's constant operators, with S = M + γ dt C + β dt² K̄ [kg]."""
+
+    GK: np.ndarray  #: (n, n) S⁻¹ K̄ [1/s²]
+    GC: np.ndarray  #: (n, n) S⁻¹ C [1/s]
+    GB: np.ndarray  #: (n, m) S⁻¹ B [1/kg, per load unit]
+    u: np.ndarray  #: (n,) S⁻¹ σ of the rank-one mesh term [1/kg]
+    sigma: np.ndarray  #: (n,) mesh direction σ [-]
+    su: float  #: σᵀ S⁻¹ σ [1/kg]
+
+
+class _Scheme(NamedTuple):
+    """Newmark's constants for one step."""
+
+    bdt2: float  #: β dt² [s²]
+    gdt: float  #: γ dt [s]
+    dt: float  #: time step [s]
+    gamma: float  #: γ [-]
+    beta: float  #: β [-]
+
+
+class _State(NamedTuple):
+    """The state, advanced in place (SI: m or rad and their rates)."""
+
+    x: np.ndarray  #: (n,) displacement [m, rad]
+    v: np.ndarray  #: (n,) velocity [m/s, rad/s]
+    a: np.ndarray  #: (n,) acceleration [m/s², rad/s²]
+
+
+class _Record(NamedTuple):
+    """Where and how often the kernel records (the first ``out_x.shape[1]`` DOF)."""
+
+    every: int  #: record every ``every``-th step [-]
+    out_x: np.ndarray  #: (n_rec, n_r) displacement [m, rad]
+    out_v: np.ndarray  #: (n_rec or 0, n_r) velocity [m/s, rad/s]
+    out_a: np.ndarray  #: (n_rec, n_r) acceleration [m/s², rad/s²]
+    want_v: bool  #: record the velocity too
+
+
 @numba.njit(cache=True, fastmath=True)
-def _newmark_kernel(GK, GC, GB, u, sigma, su, dk, loads, x, v, a,
-                    bdt2, gdt, dt, gamma, beta, every, out_x, out_v, out_a, rec0, want_v):
-    """Advance ``loads.shape[0]`` steps in place; record every ``every`` steps.
+def _newmark_kernel(ops, scheme, dk, loads, state, record, rec0):
+    """Advance ``loads.shape[0]`` steps in place; record every ``record.every``
+    steps from row ``rec0`` on; return the next row.
+
+    ``ops`` :class:`_Operators`, ``scheme`` :class:`_Scheme`, ``dk`` (n_steps,)
+    the mesh stiffness change Δk [N/m], ``loads`` (n_steps, m), ``state``
+    :class:`_State`, ``record`` :class:`_Record`.
 
     Acceleration form: predictors x̃ = x + dt v + dt²(1/2 - β) a,
     ṽ = v + dt (1 - γ) a; then S a' = B l - C ṽ - (K + Δk σσᵀ)(x̃ + β dt² a')
@@ -75,6 +119,10 @@ def _newmark_kernel(GK, GC, GB, u, sigma, su, dk, loads, x, v, a,
     u = S⁻¹σ. Two n x n products per step (GK = S⁻¹K, GC = S⁻¹C). Records the
     first ``out_x.shape[1]`` DOF (the observable ones).
     """
+    GK, GC, GB, u, sigma, su = ops
+    bdt2, gdt, dt, gamma, beta = scheme
+    x, v, a = state
+    every, out_x, out_v, out_a, want_v = record
     n = x.size
     m = loads.shape[1]
     nsteps = loads.shape[0]
@@ -233,13 +281,15 @@ def newmark(
     out_v = np.empty((nrec if with_velocity else 0, nr))
     chunk = nsteps if not chunk else int(chunk)
     chunk = max(record_every, (chunk // record_every) * record_every)
+    ops = _Operators(GK, GC, GB, u, sigma, su)
+    scheme = _Scheme(float(bdt2), float(gdt), float(dt), float(gamma), float(beta))
+    state = _State(x, v, acc)
+    record = _Record(int(record_every), out_x, out_v, out_a, bool(with_velocity))
     rec = 0
     done = 0
     while done < nsteps:
         stop = min(nsteps, done + chunk)
-        rec = _newmark_kernel(GK, GC, GB, u, sigma, su, dk[done:stop], loads[done:stop],
-                              x, v, acc, bdt2, gdt, dt, gamma, beta, record_every,
-                              out_x, out_v, out_a, rec, with_velocity)
+        rec = _newmark_kernel(ops, scheme, dk[done:stop], loads[done:stop], state, record, rec)
         done = stop
         if callback is not None:
             callback(done)
