@@ -29,6 +29,15 @@ peak RSS.
 
     python benchmarks/bench_mill.py [--steps 400] [--settle 0.3] [--max-balls 100000]
 
+Kernel refactor (issue 13 item 2: the state passed as records): ``--baseline``
+times, instead, the engine at 7908aa1 (``benchmarks/_baseline/``, a verbatim
+copy) against the current one in this process, on copies of the same settled
+state of the 553- and 2560-ball charges, on 1 and all threads, alternating
+old/new ``--repeats`` times (best kept); checks that both end in bitwise the
+same state, and prints the ratio (goal: within 5 %).
+
+    python benchmarks/bench_mill.py --baseline [--steps 1000] [--repeats 5]
+
 Goal (issue 3): >= 1e7 particle-steps/s for the 30 mm charge on 2 cores, and
 linear scaling in N (constant particle-steps/s).
 """
@@ -37,14 +46,18 @@ from __future__ import annotations
 
 import argparse
 import copy
+import os
 import resource
+import sys
 import time
 import tracemalloc
 
 import numba
 import numpy as np
 
-from gearvib.mill import Drum, MillScene, OperatingPoint, RunSettings
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from gearvib.mill import Drum, MillScene, OperatingPoint, RunSettings, engine_embedded
 from gearvib.mill.engine_embedded import DemSystem, advance, make_system
 from gearvib.mill.integrate import choose_time_step
 from gearvib.mill.packing import initial_packing
@@ -105,6 +118,53 @@ def time_case(system: DemSystem, threads: int, steps: int, repeats: int = 1) -> 
             "nw": float(np.mean(a["ncw"])), "reb": 100.0 * (s.rebuilds - r0) / steps}
 
 
+def baseline_comparison(steps: int, repeats: int, settle: float) -> None:
+    """Print old (7908aa1) against current engine timings, best of ``repeats``
+    alternated runs of ``steps`` steps on copies of one settled state per case."""
+    from _baseline import load
+
+    old = load("engine_embedded_7908aa1")
+    engines = {"7908aa1": old, "current": engine_embedded}
+    all_threads = numba.config.NUMBA_NUM_THREADS
+    threads = [1, all_threads] if all_threads > 1 else [1]
+    warm, _ = settled(scene_of(0.05, 0.1), 0.0)  # compile both outside the timings
+    for eng in engines.values():
+        for t in threads:
+            s = copy.deepcopy(warm)
+            numba.set_num_threads(t)
+            s.parallel = t > 1
+            eng.advance(s, 5)
+    print(f"kernel refactor: engine at 7908aa1 against the current one, {steps} steps, "
+          f"best of {repeats} alternated runs; load average {os.getloadavg()[0]:.1f} at start")
+    print(f"{'D_b[mm]':>7} {'balls':>6} {'thr':>3} {'7908aa1[s]':>10} {'current[s]':>10} "
+          f"{'new/old':>7} {'bitwise':>7}", flush=True)
+    for d_b, length in ((0.05, 0.4), (0.03, 0.4)):
+        system, _ = settled(scene_of(d_b, length), settle)
+        for t in threads:
+            best = {k: np.inf for k in engines}
+            ends = {}
+            for _ in range(max(1, repeats)):
+                for name, eng in engines.items():
+                    s = copy.deepcopy(system)
+                    numba.set_num_threads(t)
+                    s.parallel = t > 1
+                    eng.advance(s, 20)  # drum turning; warm caches
+                    t0 = time.perf_counter()
+                    eng.advance(s, steps)
+                    best[name] = min(best[name], time.perf_counter() - t0)
+                    ends[name] = s
+            a, b = ends["7908aa1"], ends["current"]
+            same = all(np.array_equal(getattr(a, k), getattr(b, k))
+                       for k in ("pos", "vel", "angvel"))
+            same = same and all(np.array_equal(a.arrays[k], b.arrays[k]) for k in a.arrays
+                                if isinstance(a.arrays[k], np.ndarray))
+            print(f"{d_b * 1e3:7.0f} {system.n_balls:6d} {t:3d} {best['7908aa1']:10.4f} "
+                  f"{best['current']:10.4f} {best['current'] / best['7908aa1']:7.3f} "
+                  f"{'yes' if same else 'NO':>7}", flush=True)
+        del system
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--steps", type=int, default=400, help="timed steps per case")
@@ -112,7 +172,12 @@ def main() -> None:
     ap.add_argument("--max-balls", type=int, default=100_000)
     ap.add_argument("--repeats", type=int, default=3,
                     help="timings of the same steps per case, the fastest kept")
+    ap.add_argument("--baseline", action="store_true",
+                    help="only the kernel-refactor timing: 7908aa1 engine against the current")
     args = ap.parse_args()
+    if args.baseline:
+        baseline_comparison(args.steps, args.repeats, args.settle)
+        return
     all_threads = numba.config.NUMBA_NUM_THREADS
     threads = [1, all_threads] if all_threads > 1 else [1]
     cases = [(0.05, 0.4), (0.03, 0.4)]

@@ -257,51 +257,46 @@ class Recording(NamedTuple):
 
 
 # ---------------------------------------------------------------------------
-# force kernel: one ball's contacts, in small inlined pieces
+# force kernel: scalar pieces (inlined; arrays are read and written only by the
+# kernel itself: a helper that takes arrays costs reference counting per call,
+# measured 1.5-2.7x slower, see docs/mill.md)
 # ---------------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def _ball_pair(law, dt, pos, vel, angvel, xi, k, j, bi, acc):
-    """Ball–ball contact of ball i (state ``bi`` = centre [m], velocity [m/s],
-    angular velocity [rad/s]) with ball ``j`` (slot ``k`` of i's list, spring
-    ``xi[k]`` [m]); ``law`` = (r [m], K_n, K_s [N/m], η_n, η_s [N·s/m], μ,
-    μ_roll [-]). Returns the force and torque sums on i, ``acc`` = (fx, fy,
-    fz [N], tx, ty, tz [N·m]) plus this contact's share, and whether they touch
-    (apart: the spring is cleared). Both balls of a pair evaluate it in exactly
-    mirrored arithmetic (opposite forces to round-off)."""
+def _ball_pair(law, dt, bi, dvec, vj, wj, xi, acc):
+    """Ball–ball contact force (Eqs. 14–15) of ball j on ball i.
+
+    ``law`` = (r [m], K_n, K_s [N/m], η_n, η_s [N·s/m], μ, μ_roll [-]); ``bi`` =
+    ball i's centre [m], velocity [m/s], angular velocity [rad/s] (9 values);
+    ``dvec`` = (x_j − x_i (3) [m], its squared length [m²], 0 < d² < 4r²); ``vj``,
+    ``wj`` ball j's velocity [m/s] and angular velocity [rad/s]; ``xi`` the old
+    tangential spring [m]; ``acc`` the force [N] and torque [N·m] sums on i.
+    Returns ``acc`` with this contact added, and the new spring (9 values). Both
+    balls of a pair evaluate it in exactly mirrored arithmetic (opposite forces
+    to round-off)."""
     r, kn, ks, cn, ct, mu, mur = law
     pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
+    dx, dy, dz, d2 = dvec
+    vjx, vjy, vjz = vj
+    wjx, wjy, wjz = wj
     fx, fy, fz, tx, ty, tz = acc
-    dx = pos[j, 0] - pix
-    dy = pos[j, 1] - piy
-    dz = pos[j, 2] - piz
-    d2 = dx * dx + dy * dy + dz * dz
-    if d2 >= 4.0 * r * r or d2 == 0.0:
-        xi[k, 0] = 0.0
-        xi[k, 1] = 0.0
-        xi[k, 2] = 0.0
-        return fx, fy, fz, tx, ty, tz, False
     d = math.sqrt(d2)
     nx = dx / d
     ny = dy / d
     nz = dz / d
     overlap = 2.0 * r - d
-    sx = r * wix + r * angvel[j, 0]
-    sy = r * wiy + r * angvel[j, 1]
-    sz = r * wiz + r * angvel[j, 2]
-    vrx = (vix - vel[j, 0]) + (sy * nz - sz * ny)
-    vry = (viy - vel[j, 1]) + (sz * nx - sx * nz)
-    vrz = (viz - vel[j, 2]) + (sx * ny - sy * nx)
+    sx = r * wix + r * wjx
+    sy = r * wiy + r * wjy
+    sz = r * wiz + r * wjz
+    vrx = (vix - vjx) + (sy * nz - sz * ny)
+    vry = (viy - vjy) + (sz * nx - sx * nz)
+    vrz = (viz - vjz) + (sx * ny - sy * nx)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = normal_force(kn, cn, overlap, vn)
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
     f0, f1, f2, x0, x1, x2, _ = tangential_force(
-        xi[k, 0], xi[k, 1], xi[k, 2], nx, ny, nz,
-        vtx, vty, vtz, ks, ct, mu, fn, dt)
-    xi[k, 0] = x0
-    xi[k, 1] = x1
-    xi[k, 2] = x2
+        xi[0], xi[1], xi[2], nx, ny, nz, vtx, vty, vtz, ks, ct, mu, fn, dt)
     fx += f0 - fn * nx
     fy += f1 - fn * ny
     fz += f2 - fn * nz
@@ -310,16 +305,22 @@ def _ball_pair(law, dt, pos, vel, angvel, xi, k, j, bi, acc):
     ty += r * (nz * f0 - nx * f2)
     tz += r * (nx * f1 - ny * f0)
     if mur > 0.0 and fn > 0.0:
-        wx = wix - angvel[j, 0]
-        wy = wiy - angvel[j, 1]
-        wz = wiz - angvel[j, 2]
-        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
-        if wn > 0.0:
-            m = mur * r * fn / wn
-            tx -= m * wx
-            ty -= m * wy
-            tz -= m * wz
-    return fx, fy, fz, tx, ty, tz, True
+        tx, ty, tz = _rolling_resistance(mur * r * fn, wix - wjx, wiy - wjy, wiz - wjz,
+                                         tx, ty, tz)
+    return fx, fy, fz, tx, ty, tz, x0, x1, x2
+
+
+@njit(cache=True, inline="always")
+def _rolling_resistance(mag, wx, wy, wz, tx, ty, tz):
+    """Rolling resistance: the torque sums (tx, ty, tz) [N·m] minus ``mag`` [N·m]
+    (μ_roll r F_n) along the relative angular velocity (wx, wy, wz) [rad/s]."""
+    wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if wn > 0.0:
+        m = mag / wn
+        tx -= m * wx
+        ty -= m * wy
+        tz -= m * wz
+    return tx, ty, tz
 
 
 @njit(cache=True, inline="always")
@@ -332,126 +333,25 @@ def _end_wall_point(t, px, py, length):
 
 
 @njit(cache=True, inline="always")
-def _facet_point(corners, t, px, py, pz):
-    """Closest point [m] of liner triangle ``t`` (``corners`` [m]) to the centre
-    (px, py, pz) [m] (drum frame): on its face, an edge or a vertex."""
-    qx, qy, qz, _reg = closest_point_on_triangle(
-        px, py, pz, corners[t, 0, 0], corners[t, 0, 1], corners[t, 0, 2],
-        corners[t, 1, 0], corners[t, 1, 1], corners[t, 1, 2],
-        corners[t, 2, 0], corners[t, 2, 1], corners[t, 2, 2])
-    return qx, qy, qz
+def _ball_wall(law, dt, omega, cs, p, bi, qd, dd, xi, end_wall, acc, sh):
+    """Force of one kept wall contact (liner facet or end wall) on ball i.
 
-
-@njit(cache=True, inline="always")
-def _wall_candidates(r, length, px, py, pz, idx, w0, cnt, corners, slot, kind, q, dist, tid):
-    """Every wall candidate ``idx[w0:w0 + cnt]`` within reach (distance < r [m]) of
-    the centre (px, py, pz) [m] (drum frame; end walls at z = 0 and ``length``
-    [m]): its list slot, closest point [m] and distance [m] into row ``tid`` of
-    the scratch (:class:`WallScratch`); returns how many."""
-    ncand = 0
-    for k in range(cnt):
-        t = idx[w0 + k]
-        if t < 0:
-            qx, qy, qz = _end_wall_point(t, px, py, length)
-        else:
-            qx, qy, qz = _facet_point(corners, t, px, py, pz)
-        dd2 = (px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2
-        if dd2 >= r * r or dd2 == 0.0:
-            continue
-        slot[tid, ncand] = k
-        kind[tid, ncand] = 0
-        q[tid, ncand, 0] = qx
-        q[tid, ncand, 1] = qy
-        q[tid, ncand, 2] = qz
-        dist[tid, ncand] = math.sqrt(dd2)
-        ncand += 1
-    return ncand
-
-
-@njit(cache=True, inline="always")
-def _one_contact_per_patch(px, py, pz, slot, kind, q, dist, tid, ncand, idx, w0, cos_patch):
-    """One contact per smooth surface patch: keep the deepest of the ``ncand``
-    candidates, drop every other one whose normal is within the angle of cosine
-    ``cos_patch`` of it, repeat; the kept ones are packed to the front of row
-    ``tid`` of the scratch (kind 3: an end wall, 0: a facet). Returns their number."""
-    for _rep in range(ncand):
-        best = -1
-        for a in range(ncand):
-            if kind[tid, a] == 0 and (best < 0 or dist[tid, a] < dist[tid, best]):
-                best = a
-        if best < 0:
-            break
-        kind[tid, best] = 1
-        db = dist[tid, best]
-        bx0 = (px - q[tid, best, 0]) / db
-        by0 = (py - q[tid, best, 1]) / db
-        bz0 = (pz - q[tid, best, 2]) / db
-        for a in range(ncand):
-            if kind[tid, a] == 0:
-                da = dist[tid, a]
-                cosang = (bx0 * (px - q[tid, a, 0]) + by0 * (py - q[tid, a, 1])
-                          + bz0 * (pz - q[tid, a, 2])) / da
-                if cosang > cos_patch:
-                    kind[tid, a] = -1
-    nac = 0
-    for a in range(ncand):
-        if kind[tid, a] == 1:
-            slot[tid, nac] = slot[tid, a]
-            kind[tid, nac] = 3 if idx[w0 + slot[tid, a]] < 0 else 0
-            q[tid, nac, 0] = q[tid, a, 0]
-            q[tid, nac, 1] = q[tid, a, 1]
-            q[tid, nac, 2] = q[tid, a, 2]
-            dist[tid, nac] = dist[tid, a]
-            nac += 1
-    return nac
-
-
-@njit(cache=True, inline="always")
-def _carry_springs(slot, on, tid, nac, cnt, idx, xi, w0):
-    """A contact that moved to a neighbouring facet keeps its tangential spring:
-    a kept contact with no spring takes the spring [m] of a list slot of the same
-    kind (facet / end wall) that is not in contact this step."""
-    for a in range(nac):
-        k = slot[tid, a]
-        on[tid, k] = True
-    for a in range(nac):
-        k = slot[tid, a]
-        if xi[w0 + k, 0] == 0.0 and xi[w0 + k, 1] == 0.0 and xi[w0 + k, 2] == 0.0:
-            for kk in range(cnt):
-                if not on[tid, kk] and (xi[w0 + kk, 0] != 0.0
-                                        or xi[w0 + kk, 1] != 0.0
-                                        or xi[w0 + kk, 2] != 0.0):
-                    if (idx[w0 + kk] < 0) == (idx[w0 + k] < 0):
-                        xi[w0 + k, 0] = xi[w0 + kk, 0]
-                        xi[w0 + k, 1] = xi[w0 + kk, 1]
-                        xi[w0 + k, 2] = xi[w0 + kk, 2]
-                        xi[w0 + kk, 0] = 0.0
-                        xi[w0 + kk, 1] = 0.0
-                        xi[w0 + kk, 2] = 0.0
-                        break
-
-
-@njit(cache=True, inline="always")
-def _ball_wall(law, dt, omega, cs, p, bi, slot, kind, q, dist, on, tid, a, xi, w0, acc, sh):
-    """Kept wall contact ``a`` (row ``tid`` of the scratch arrays of
-    :class:`WallScratch`) of ball i, ``law`` as in :func:`_ball_pair`: centre ``p`` in
-    the drum frame [m], state ``bi`` (lab frame, as in :func:`_ball_pair`), drum
-    angle of cosine/sine ``cs`` turning at ``omega`` [rad/s]. Returns ``acc``
+    ``law`` as in :func:`_ball_pair` (wall damping and friction); drum angle of
+    cosine/sine ``cs``, turning at ``omega`` [rad/s]; ``p`` the centre and ``qd``
+    the contact's closest point, drum frame [m], at distance ``dd`` [m];
+    ``bi`` ball i's state (lab frame, as in :func:`_ball_pair`); ``xi`` the old
+    spring [m]; ``end_wall``: the contact is with an end wall. Returns ``acc``
     (force [N] and torque [N·m] sums on the ball) and ``sh`` (the ball's load on
     the drum: force on the shell (3) and on the end walls (3) [N], their torques
-    about +z [N·m], and the sum of the force magnitudes [N]) with this contact
-    added; updates its spring in ``xi`` [m]."""
+    about +z [N·m], the sum of the force magnitudes [N]) with this contact
+    added, and the new spring (18 values)."""
     r, kn, ks, cn, ct, mu, mur = law
     c, s = cs
     px, py, pz = p
     pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
+    qdx, qdy, qdz = qd
     fx, fy, fz, tx, ty, tz = acc
     sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum = sh
-    k = slot[tid, a]
-    dd = dist[tid, a]
-    qdx = q[tid, a, 0]
-    qdy = q[tid, a, 1]
-    qdz = q[tid, a, 2]
     ndx = (px - qdx) / dd
     ndy = (py - qdy) / dd
     ndz = (pz - qdz) / dd
@@ -475,12 +375,7 @@ def _ball_wall(law, dt, omega, cs, p, bi, slot, kind, q, dist, on, tid, a, xi, w
     vty = vry - vdot * ny
     vtz = vrz - vdot * nz
     f0, f1, f2, x0, x1, x2, _ = tangential_force(
-        xi[w0 + k, 0], xi[w0 + k, 1], xi[w0 + k, 2], nx, ny, nz,
-        vtx, vty, vtz, ks, ct, mu, fn, dt)
-    xi[w0 + k, 0] = x0
-    xi[w0 + k, 1] = x1
-    xi[w0 + k, 2] = x2
-    on[tid, k] = True
+        xi[0], xi[1], xi[2], nx, ny, nz, vtx, vty, vtz, ks, ct, mu, fn, dt)
     bx = fn * nx + f0
     by = fn * ny + f1
     bz = fn * nz + f2
@@ -491,19 +386,11 @@ def _ball_wall(law, dt, omega, cs, p, bi, slot, kind, q, dist, on, tid, a, xi, w
     ty += lz * f0 - lx * f2
     tz += lx * f1 - ly * f0
     if mur > 0.0 and fn > 0.0:
-        wx = wix
-        wy = wiy
-        wz = wiz - omega
-        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
-        if wn > 0.0:
-            m = mur * r * fn / wn
-            tx -= m * wx
-            ty -= m * wy
-            tz -= m * wz
+        tx, ty, tz = _rolling_resistance(mur * r * fn, wix, wiy, wiz - omega, tx, ty, tz)
     # on the drum: -F at q; torque about +z
     tq = qx * (-by) - qy * (-bx)
     fsum += math.sqrt(bx * bx + by * by + bz * bz)
-    if kind[tid, a] == 3:
+    if end_wall:
         efx -= bx
         efy -= by
         efz -= bz
@@ -513,75 +400,44 @@ def _ball_wall(law, dt, omega, cs, p, bi, slot, kind, q, dist, on, tid, a, xi, w
         sfy -= by
         sfz -= bz
         stz += tq
-    return (fx, fy, fz, tx, ty, tz,
-            sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum)
+    return (fx, fy, fz, tx, ty, tz, sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum,
+            x0, x1, x2)
 
 
 @njit(cache=True, inline="always")
-def _release_springs(on, tid, cnt, xi, w0):
-    """Clear the springs [m] of the ``cnt`` wall-list slots not in contact this step."""
-    for k in range(cnt):
-        if not on[tid, k]:
-            xi[w0 + k, 0] = 0.0
-            xi[w0 + k, 1] = 0.0
-            xi[w0 + k, 2] = 0.0
-
-
-@njit(cache=True, inline="always")
-def _new_velocities(vel_new, angvel_new, i, bi, acc, kin, fix_rot):
-    """Eq. 16, velocities of ball i: v(t + dt/2) = v(t − dt/2) + a(t) dt from the
-    force and torque sums ``acc`` [N, N·m] and ``kin`` = (dt [s], 1/m [1/kg],
-    1/I [1/(kg·m²)], gravity x, y, z [m/s²]) (the same arithmetic as a separate
-    pass; fused so that the forces never go through memory)."""
+def _kick(bi, acc, kin, fix_rot):
+    """Eq. 16, velocities: v(t + dt/2) = v(t − dt/2) + a(t) dt and the same for ω,
+    from ball i's state ``bi`` (as in :func:`_ball_pair`), its force and torque
+    sums ``acc`` [N, N·m] and ``kin`` = (dt [s], 1/m [1/kg], 1/I [1/(kg·m²)],
+    gravity x, y, z [m/s²]); ``fix_rot`` keeps ω. Returns (v, ω) [m/s, rad/s]."""
     pix, piy, piz, vix, viy, viz, wix, wiy, wiz = bi
     fx, fy, fz, tx, ty, tz = acc
     dt, inv_m, inv_i, gx, gy, gz = kin
-    vel_new[i, 0] = vix + (fx * inv_m + gx) * dt
-    vel_new[i, 1] = viy + (fy * inv_m + gy) * dt
-    vel_new[i, 2] = viz + (fz * inv_m + gz) * dt
+    vx = vix + (fx * inv_m + gx) * dt
+    vy = viy + (fy * inv_m + gy) * dt
+    vz = viz + (fz * inv_m + gz) * dt
     if fix_rot:
-        angvel_new[i, 0] = wix
-        angvel_new[i, 1] = wiy
-        angvel_new[i, 2] = wiz
-    else:
-        angvel_new[i, 0] = wix + tx * inv_i * dt
-        angvel_new[i, 1] = wiy + ty * inv_i * dt
-        angvel_new[i, 2] = wiz + tz * inv_i * dt
+        return vx, vy, vz, wix, wiy, wiz
+    return vx, vy, vz, wix + tx * inv_i * dt, wiy + ty * inv_i * dt, wiz + tz * inv_i * dt
 
 
 @njit(cache=True, inline="always")
-def _store_shares(fdsh, fden, tdsh, tden, fabs, i, nac, sh):
-    """Ball i's drum-load shares ``sh`` (as returned by :func:`_ball_wall`) into
-    the arrays ``fdsh``, ``fden`` [N], ``tdsh``, ``tden`` [N·m], ``fabs`` [N] of
-    :class:`BallLoads`; written only with a wall contact (``nac > 0``)."""
-    sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum = sh
-    if nac > 0:
-        fdsh[i, 0] = sfx
-        fdsh[i, 1] = sfy
-        fdsh[i, 2] = sfz
-        fden[i, 0] = efx
-        fden[i, 1] = efy
-        fden[i, 2] = efz
-        tdsh[i] = stz
-        tden[i] = etz
-        fabs[i] = fsum
-
-
-@njit(cache=True, inline="always")
-def _track_flight(flying, apex, landed, i, ncontacts, y):
-    """Ball i's free flight: it starts when the ball at height ``y`` [m] touches
-    nothing (``ncontacts`` = 0) and ends at its next contact, with the drop
-    height apex − y [m] in ``landed`` (else −1)."""
-    landed[i] = -1.0
-    if flying[i]:
+def _flight(flying, apex, ncontacts, y):
+    """A ball's free flight after a step at height ``y`` [m] with ``ncontacts``
+    contacts: it starts when the ball touches nothing and ends at its next
+    contact. Returns the new (flying, apex [m]) and the drop height apex − y [m]
+    of a flight that ended now (else −1)."""
+    landed = -1.0
+    if flying:
         if ncontacts > 0:
-            landed[i] = apex[i] - y
-            flying[i] = False
-        elif y > apex[i]:
-            apex[i] = y
+            landed = apex - y
+            flying = False
+        elif y > apex:
+            apex = y
     elif ncontacts == 0:
-        flying[i] = True
-        apex[i] = y
+        flying = True
+        apex = y
+    return flying, apex, landed
 
 
 def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
@@ -596,11 +452,11 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
     ``nb``/``wl`` the ball–ball and ball–wall :class:`PackedList`, ``liner``
     :class:`Liner`, ``sc`` :class:`WallScratch`, ``out`` :class:`BallLoads`.
 
-    Every record field is read into a local before the ``prange`` loop, and the
-    helpers get arrays as plain arguments (tuples only of scalars): with numba
-    0.68 a store into an array reached inside a parallel loop through a
+    Every record field is read into a local before the ``prange`` loop: with
+    numba 0.68 a store into an array reached inside a parallel loop through a
     NamedTuple attribute, or through a tuple unpacked there, is lost (the serial
     kernel is unaffected; ``tests/mill/test_kernel_reference.py`` catches it).
+    The helpers take and return scalars only.
     """
     pos, vel, angvel, vel_new, angvel_new = balls[0], balls[1], balls[2], balls[3], balls[4]
     nb_off = nb.off
@@ -610,11 +466,11 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
     wl_idx = wl.idx
     wl_xi = wl.xi
     corners = liner.corners
-    slot = sc.slot
-    kind = sc.kind
-    wq = sc.q
-    wd = sc.d
-    won = sc.on
+    wc_slot = sc.slot
+    wc_kind = sc.kind
+    wc_q = sc.q
+    wc_d = sc.d
+    wc_on = sc.on
     fdsh = out.fdsh
     fden = out.fden
     tdsh = out.tdsh
@@ -634,6 +490,7 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
     fix_rot = sp.fix_rot
     c = math.cos(theta)
     s = math.sin(theta)
+    d2c = 4.0 * r * r
     cos_patch = math.cos(SURFACE_ANGLE)
     for i in prange(pos.shape[0]):
         # ball i's state in locals (the stores into the lists below could alias it
@@ -652,10 +509,24 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
         nbc = 0
         # ---------------- ball-ball ----------------
         for k in range(nb_off[i], nb_off[i + 1]):
-            fx, fy, fz, tx, ty, tz, hit = _ball_pair(
-                law_b, dt, pos, vel, angvel, nb_xi, k, nb_idx[k], bi, (fx, fy, fz, tx, ty, tz))
-            if hit:
-                nbc += 1
+            j = nb_idx[k]
+            dx = pos[j, 0] - pix
+            dy = pos[j, 1] - piy
+            dz = pos[j, 2] - piz
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 >= d2c or d2 == 0.0:
+                nb_xi[k, 0] = 0.0
+                nb_xi[k, 1] = 0.0
+                nb_xi[k, 2] = 0.0
+                continue
+            nbc += 1
+            fx, fy, fz, tx, ty, tz, x0, x1, x2 = _ball_pair(
+                law_b, dt, bi, (dx, dy, dz, d2), (vel[j, 0], vel[j, 1], vel[j, 2]),
+                (angvel[j, 0], angvel[j, 1], angvel[j, 2]),
+                (nb_xi[k, 0], nb_xi[k, 1], nb_xi[k, 2]), (fx, fy, fz, tx, ty, tz))
+            nb_xi[k, 0] = x0
+            nb_xi[k, 1] = x1
+            nb_xi[k, 2] = x2
         # ---------------- ball-wall ----------------
         w0 = wl_off[i]  # ball i's candidates: wl_idx[w0:w0 + cnt]
         cnt = wl_off[i + 1] - w0
@@ -672,30 +543,119 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
         etz = 0.0
         fsum = 0.0
         for k in range(cnt):
-            won[tid, k] = False
+            wc_on[tid, k] = False
         if cnt > 0:
             px = c * pix + s * piy
             py = -s * pix + c * piy
             pz = piz
-            ncand = _wall_candidates(r, length, px, py, pz, wl_idx, w0, cnt, corners,
-                                     slot, kind, wq, wd, tid)
-            nac = _one_contact_per_patch(px, py, pz, slot, kind, wq, wd, tid, ncand, wl_idx,
-                                         w0, cos_patch)
-            _carry_springs(slot, won, tid, nac, cnt, wl_idx, wl_xi, w0)
+            # every candidate within reach: closest point (facet: face, edge or
+            # vertex; end wall: the foot of the normal) and distance
+            ncand = 0
+            for k in range(cnt):
+                t = wl_idx[w0 + k]
+                if t < 0:
+                    qx, qy, qz = _end_wall_point(t, px, py, length)
+                else:
+                    qx, qy, qz, _reg = closest_point_on_triangle(
+                        px, py, pz, corners[t, 0, 0], corners[t, 0, 1], corners[t, 0, 2],
+                        corners[t, 1, 0], corners[t, 1, 1], corners[t, 1, 2],
+                        corners[t, 2, 0], corners[t, 2, 1], corners[t, 2, 2])
+                dd2 = (px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2
+                if dd2 >= r * r or dd2 == 0.0:
+                    continue
+                wc_slot[tid, ncand] = k
+                wc_kind[tid, ncand] = 0
+                wc_q[tid, ncand, 0] = qx
+                wc_q[tid, ncand, 1] = qy
+                wc_q[tid, ncand, 2] = qz
+                wc_d[tid, ncand] = math.sqrt(dd2)
+                ncand += 1
+            # one contact per smooth surface patch: take the deepest candidate, drop
+            # every other one whose normal is within SURFACE_ANGLE of it, repeat
+            for _rep in range(ncand):
+                best = -1
+                for a in range(ncand):
+                    if wc_kind[tid, a] == 0 and (best < 0 or wc_d[tid, a] < wc_d[tid, best]):
+                        best = a
+                if best < 0:
+                    break
+                wc_kind[tid, best] = 1
+                db = wc_d[tid, best]
+                bx0 = (px - wc_q[tid, best, 0]) / db
+                by0 = (py - wc_q[tid, best, 1]) / db
+                bz0 = (pz - wc_q[tid, best, 2]) / db
+                for a in range(ncand):
+                    if wc_kind[tid, a] == 0:
+                        da = wc_d[tid, a]
+                        cosang = (bx0 * (px - wc_q[tid, a, 0]) + by0 * (py - wc_q[tid, a, 1])
+                                  + bz0 * (pz - wc_q[tid, a, 2])) / da
+                        if cosang > cos_patch:
+                            wc_kind[tid, a] = -1
+            # the kept ones to the front (kind 3: an end wall, 0: a facet)
+            for a in range(ncand):
+                if wc_kind[tid, a] == 1:
+                    wc_slot[tid, nac] = wc_slot[tid, a]
+                    wc_kind[tid, nac] = 3 if wl_idx[w0 + wc_slot[tid, a]] < 0 else 0
+                    wc_q[tid, nac, 0] = wc_q[tid, a, 0]
+                    wc_q[tid, nac, 1] = wc_q[tid, a, 1]
+                    wc_q[tid, nac, 2] = wc_q[tid, a, 2]
+                    wc_d[tid, nac] = wc_d[tid, a]
+                    nac += 1
+            # a contact that moved to a neighbouring facet keeps its tangential spring
             for a in range(nac):
-                (fx, fy, fz, tx, ty, tz,
-                 sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum) = _ball_wall(
-                    law_w, dt, omega, (c, s), (px, py, pz), bi, slot, kind, wq, wd, won, tid,
-                    a, wl_xi, w0, (fx, fy, fz, tx, ty, tz),
+                k = wc_slot[tid, a]
+                wc_on[tid, k] = True
+            for a in range(nac):
+                k = wc_slot[tid, a]
+                if wl_xi[w0 + k, 0] == 0.0 and wl_xi[w0 + k, 1] == 0.0 and wl_xi[w0 + k, 2] == 0.0:
+                    for kk in range(cnt):
+                        if not wc_on[tid, kk] and (wl_xi[w0 + kk, 0] != 0.0
+                                                   or wl_xi[w0 + kk, 1] != 0.0
+                                                   or wl_xi[w0 + kk, 2] != 0.0):
+                            if (wl_idx[w0 + kk] < 0) == (wl_idx[w0 + k] < 0):
+                                wl_xi[w0 + k, 0] = wl_xi[w0 + kk, 0]
+                                wl_xi[w0 + k, 1] = wl_xi[w0 + kk, 1]
+                                wl_xi[w0 + k, 2] = wl_xi[w0 + kk, 2]
+                                wl_xi[w0 + kk, 0] = 0.0
+                                wl_xi[w0 + kk, 1] = 0.0
+                                wl_xi[w0 + kk, 2] = 0.0
+                                break
+            for a in range(nac):
+                k = wc_slot[tid, a]
+                (fx, fy, fz, tx, ty, tz, sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum,
+                 x0, x1, x2) = _ball_wall(
+                    law_w, dt, omega, (c, s), (px, py, pz), bi,
+                    (wc_q[tid, a, 0], wc_q[tid, a, 1], wc_q[tid, a, 2]), wc_d[tid, a],
+                    (wl_xi[w0 + k, 0], wl_xi[w0 + k, 1], wl_xi[w0 + k, 2]),
+                    wc_kind[tid, a] == 3, (fx, fy, fz, tx, ty, tz),
                     (sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum))
-            _release_springs(won, tid, cnt, wl_xi, w0)
-        _new_velocities(vel_new, angvel_new, i, bi, (fx, fy, fz, tx, ty, tz), kin, fix_rot)
+                wl_xi[w0 + k, 0] = x0
+                wl_xi[w0 + k, 1] = x1
+                wl_xi[w0 + k, 2] = x2
+                wc_on[tid, k] = True
+            for k in range(cnt):
+                if not wc_on[tid, k]:
+                    wl_xi[w0 + k, 0] = 0.0
+                    wl_xi[w0 + k, 1] = 0.0
+                    wl_xi[w0 + k, 2] = 0.0
+        # Eq. 16, velocities (fused here so that the forces never go through memory)
+        (vel_new[i, 0], vel_new[i, 1], vel_new[i, 2],
+         angvel_new[i, 0], angvel_new[i, 1], angvel_new[i, 2]) = _kick(
+            bi, (fx, fy, fz, tx, ty, tz), kin, fix_rot)
         # ---------------- drum-load shares, counts, free flights ----------------
-        _store_shares(fdsh, fden, tdsh, tden, fabs, i, nac,
-                      (sfx, sfy, sfz, efx, efy, efz, stz, etz, fsum))
+        if nac > 0:
+            fdsh[i, 0] = sfx
+            fdsh[i, 1] = sfy
+            fdsh[i, 2] = sfz
+            fden[i, 0] = efx
+            fden[i, 1] = efy
+            fden[i, 2] = efz
+            tdsh[i] = stz
+            tden[i] = etz
+            fabs[i] = fsum
         ncw[i] = nac
         ncb[i] = nbc
-        _track_flight(flying, apex, landed, i, nac + nbc, piy)
+        flying[i], apex[i], landed[i] = _flight(flying[i], apex[i], nac + nbc, piy)
 
 
 ball_forces_parallel = njit(cache=True, parallel=True)(_ball_forces_kernel)
