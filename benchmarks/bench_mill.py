@@ -34,7 +34,9 @@ times, instead, the engine at 7908aa1 (``benchmarks/_baseline/``, a verbatim
 copy) against the current one in this process, on copies of the same settled
 state of the 553- and 2560-ball charges, on 1 and all threads, alternating
 old/new ``--repeats`` times (best kept); checks that both end in bitwise the
-same state, and prints the ratio (goal: within 5 %).
+same state, and prints the ratio of the wall times and of the process CPU times
+(on a shared machine the CPU time of the 1-thread runs is the steadier measure;
+with 2 threads it includes OpenMP's spin-waiting) (goal: within 5 %).
 
     python benchmarks/bench_mill.py --baseline [--steps 1000] [--repeats 5]
 
@@ -137,11 +139,12 @@ def baseline_comparison(steps: int, repeats: int, settle: float) -> None:
     print(f"kernel refactor: engine at 7908aa1 against the current one, {steps} steps, "
           f"best of {repeats} alternated runs; load average {os.getloadavg()[0]:.1f} at start")
     print(f"{'D_b[mm]':>7} {'balls':>6} {'thr':>3} {'7908aa1[s]':>10} {'current[s]':>10} "
-          f"{'new/old':>7} {'bitwise':>7}", flush=True)
+          f"{'new/old':>7} {'cpu n/o':>7} {'bitwise':>7}", flush=True)
     for d_b, length in ((0.05, 0.4), (0.03, 0.4)):
         system, _ = settled(scene_of(d_b, length), settle)
         for t in threads:
             best = {k: np.inf for k in engines}
+            cpu = {k: np.inf for k in engines}
             ends = {}
             for _ in range(max(1, repeats)):
                 for name, eng in engines.items():
@@ -149,9 +152,10 @@ def baseline_comparison(steps: int, repeats: int, settle: float) -> None:
                     numba.set_num_threads(t)
                     s.parallel = t > 1
                     eng.advance(s, 20)  # drum turning; warm caches
-                    t0 = time.perf_counter()
+                    t0, c0 = time.perf_counter(), time.process_time()
                     eng.advance(s, steps)
                     best[name] = min(best[name], time.perf_counter() - t0)
+                    cpu[name] = min(cpu[name], time.process_time() - c0)
                     ends[name] = s
             a, b = ends["7908aa1"], ends["current"]
             same = all(np.array_equal(getattr(a, k), getattr(b, k))
@@ -160,7 +164,8 @@ def baseline_comparison(steps: int, repeats: int, settle: float) -> None:
                                 if isinstance(a.arrays[k], np.ndarray))
             print(f"{d_b * 1e3:7.0f} {system.n_balls:6d} {t:3d} {best['7908aa1']:10.4f} "
                   f"{best['current']:10.4f} {best['current'] / best['7908aa1']:7.3f} "
-                  f"{'yes' if same else 'NO':>7}", flush=True)
+                  f"{cpu['current'] / cpu['7908aa1']:7.3f} {'yes' if same else 'NO':>7}",
+                  flush=True)
         del system
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 

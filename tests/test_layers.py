@@ -74,7 +74,8 @@ def _wide_functions(path: Path, limit: int = MAX_POSITIONAL) -> list[str]:
             n = len(node.args.posonlyargs) + len(node.args.args)
             if n > limit:
                 name = getattr(node, "name", "<lambda>")
-                out.append(f"{path}:{node.lineno} {name} ({n} positional parameters)")
+                where = path.relative_to(PKG.parent) if path.is_relative_to(PKG.parent) else path
+                out.append(f"{where}:{node.lineno} {name} ({n} positional parameters)")
     return out
 
 

@@ -52,6 +52,46 @@ ball's neighbours stay within a few hundred ids (a window of ≈ 70 kB of
 positions and velocities, L2-resident) for the whole run; a random numbering
 costs ≈ 1.8× at 10⁵ balls (docs/mill.md).
 
+Kernel records (issue 13): :func:`advance` hands the compiled step loop
+``_advance`` its state as a few :class:`typing.NamedTuple` records grouped by
+meaning, built from :class:`DemSystem` (whose ``arrays`` dict holds the
+buffers) and the :class:`Recorder` at each call — N balls, T threads, M liner
+triangles, S samples:
+
+* :class:`Stepping` — dt [s], drum speed ω [rad/s] and its start step,
+  gravity [m/s²], 1/m [1/kg], 1/I [1/(kg·m²)], fixed rotation, skin [m], box
+  radius [m]; :class:`Contact` — r [m], K_n, K_s [N/m], the four dampings
+  [N·s/m], μ_ball, μ_wall, μ_roll [-], drum length L [m] (= ``DemSystem.fp``);
+* :class:`Balls` — positions (N, 3) [m], velocities v(t − dt/2) [m/s] and
+  angular velocities [rad/s], and the two buffers the force kernel writes
+  v(t + dt/2), ω(t + dt/2) into (swapped by the loop);
+* :class:`BallLoads` — per ball: its force on the shell and on the end walls
+  (N, 3) [N], their torques about +z (N,) [N·m], the sum of its wall-force
+  magnitudes [N], its wall and ball contact counts, and its flight state
+  (flying, apex [m], drop height of a flight that just ended [m]);
+* four :class:`PackedList` — the ball–ball and ball–wall candidate lists
+  (offsets, int32 ids; −1/−2 = end walls z = 0 / L) with their tangential
+  springs ξ (capacity, 3) [m], each current and spare (double-buffered);
+  :class:`ListRows` — the unpacked rows the list builders fill;
+* :class:`WallScratch` — per-thread rows (T, ·) of the one-contact-per-patch
+  grouping: slot, state, closest point [m], distance [m], spring in use;
+* :class:`Liner` — triangle corners (M, 3, 3) [m] in the drum frame and their
+  cell grid; :class:`BallGrid` — the balls' cell grid (lab frame);
+  :class:`Moved` — positions [m] and drum angle (cos, sin) at the last list
+  build, squared displacements since [m²], blow-up flags;
+* :class:`Recording` — first recorded step, steps per sample, the per-sample
+  sums (S, ·) of the drum force [N], torque [N·m], force magnitudes [N] and
+  contact counts, the flight drops [m] and counters, the smallest drop [m].
+
+The force kernel reads every field it needs into a local before its
+``prange`` loop (numba 0.68 loses stores into an array reached through a
+NamedTuple attribute, or a tuple unpacked, inside a parallel loop) and is
+split into inlined helpers that take and return scalars only (pair force,
+wall-contact force, rolling resistance, end-wall point, velocity kick,
+flight), as :mod:`gearvib.mill.contact` does: helpers that took the arrays
+made a step 1.5–2.7× slower. Results are bitwise those of the 81-argument
+kernel of commit 7908aa1 (``tests/mill/test_kernel_reference.py``).
+
 All SI units (m, s, kg, N, rad).
 """
 
@@ -258,8 +298,8 @@ class Recording(NamedTuple):
 
 # ---------------------------------------------------------------------------
 # force kernel: scalar pieces (inlined; arrays are read and written only by the
-# kernel itself: a helper that takes arrays costs reference counting per call,
-# measured 1.5-2.7x slower, see docs/mill.md)
+# kernel itself: helpers that took the arrays made a step 1.5-2.7x slower,
+# probably numba's reference counting of array arguments; docs/mill.md §6)
 # ---------------------------------------------------------------------------
 @njit(cache=True, inline="always")
 def _ball_pair(law, dt, bi, dvec, vj, wj, xi, acc):
