@@ -39,16 +39,10 @@ FIGURES = ("kurtosis_x", "kurtosis_y", "kurtosis_mag", "peak_sigma_x", "peak_sig
 #: the record's chatter (RMS of the change from one sample to the next) must be this
 #: much higher in Yade wherever its raw excursion count is beyond the criterion [-]
 CHATTER = 1.3
-#: open (docs/yade.md, "Impulsive character", item 4): at 50 mm Yade's |F| has 2.2x
-#: the embedded engine's 4σ excursions, beyond sampling error, and its chatter is only
-#: 1.14x: no reason found. Strict: new data that agree make these fail (update docs).
-OPEN = pytest.mark.xfail(strict=True, reason="open: docs/yade.md, Impulsive character, item 4")
 
 
-def _cases(figures, open_cells):
-    return [pytest.param(d, f, id=f"{d * 1000:.0f}mm-{f}",
-                         marks=[OPEN] if (d, f) in open_cells else [])
-            for d in _sizes() for f in figures]
+def _cases(figures):
+    return [pytest.param(d, f, id=f"{d * 1000:.0f}mm-{f}") for d in _sizes() for f in figures]
 
 
 def _doc() -> dict:
@@ -84,7 +78,7 @@ def test_provenance_and_same_sampling():
             assert b["yade_version"] == doc["yade_version"]
 
 
-@pytest.mark.parametrize(("d_b", "figure"), _cases(FIGURES, {(0.05, "excursion_rate_mag")}))
+@pytest.mark.parametrize(("d_b", "figure"), _cases(FIGURES))
 def test_seed_means_agree_or_differ_by_sampling_error_only(d_b, figure):
     ok, msg = _agree(d_b, figure)
     assert ok, msg
@@ -110,7 +104,7 @@ def _agree(d_b: float, figure: str) -> tuple[bool, str]:
     return abs(me - my) <= Z * se, msg + f" (standard error of the difference {se:.3g})"
 
 
-@pytest.mark.parametrize(("d_b", "axis"), _cases(("x", "y", "mag"), {(0.05, "mag")}))
+@pytest.mark.parametrize(("d_b", "axis"), _cases(("x", "y", "mag")))
 def test_raw_excursion_gap_is_the_chatter_of_yades_record(d_b, axis):
     """Without hold-off Yade counts more 4σ excursions at large D_b (docs/yade.md):
     where it does beyond the criterion, Yade's record must have the higher chatter
