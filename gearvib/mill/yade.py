@@ -625,8 +625,9 @@ def run_yade_raw(arrays: dict[str, np.ndarray], params: dict[str, Any], *, threa
         Run directory (kept); default a temporary one.
     launcher : str
         ``"python"`` or ``"yade"``.
-    progress : callable, bool or None
-        Progress sink (fraction done 0..1), a tqdm bar (``True``/``None``) or none.
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress`: None/False silent, True a bar on
+        stderr, a callable receiving the fraction done (0..1).
     log_path : str or path-like, optional
         Where to copy Yade's log.
     keep_workdir : bool
