@@ -20,21 +20,10 @@ import pytest
 import gearvib.mill
 import gearvib.model
 
-# Owned by other helpers while issue 13 is in progress; the lead shrinks this
-# list after merging their branches (13.1 engine registry, 13.2 kernel records).
+# Modules / objects exempt from the check (none now that issue 13 is done).
 EXCLUDED_MODULES = {
 }
-EXCLUDED = {
-    # 13.2: the embedded engine's kernel internals are being rewritten as records;
-    # only run_embedded carries an Example for now.
-    "gearvib.mill.engine_embedded.Recorder",
-    "gearvib.mill.engine_embedded.DemSystem",
-    "gearvib.mill.engine_embedded.contact_parameters",
-    "gearvib.mill.engine_embedded.make_system",
-    "gearvib.mill.engine_embedded.advance",
-    "gearvib.mill.engine_embedded.ball_forces_parallel",
-    "gearvib.mill.engine_embedded.ball_forces_serial",
-}
+EXCLUDED: set[str] = set()
 
 
 def _modules():

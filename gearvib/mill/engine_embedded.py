@@ -154,45 +154,153 @@ _R, _KN, _KS, _CNB, _CTB, _CNW, _CTW, _MUB, _MUW, _MUR, _L = range(11)
 # kernel records (layout and units: module docstring, "Kernel records")
 # ---------------------------------------------------------------------------
 class Contact(NamedTuple):
-    """Contact law (Eqs. 14–15) and drum length: ``DemSystem.fp`` as a record."""
+    """Contact law (Eqs. 14–15) and drum length: ``DemSystem.fp`` as a record.
 
-    r: float  #: ball radius [m]
-    kn: float  #: normal stiffness K_n [N/m]
-    ks: float  #: tangential stiffness K_s [N/m]
-    cnb: float  #: ball–ball normal damping η_n [N·s/m]
-    ctb: float  #: ball–ball tangential damping η_s [N·s/m]
-    cnw: float  #: ball–wall normal damping η_n [N·s/m]
-    ctw: float  #: ball–wall tangential damping η_s [N·s/m]
-    mub: float  #: ball–ball friction coefficient μ [-]
-    muw: float  #: ball–wall friction coefficient μ [-]
-    mur: float  #: rolling friction coefficient [-]
-    length: float  #: drum length L: end walls at z = 0 and z = L [m]
+    Attributes
+    ----------
+    r : float
+        Ball radius [m].
+    kn, ks : float
+        Normal and tangential stiffness K_n, K_s [N/m].
+    cnb, ctb : float
+        Ball–ball normal and tangential damping η_n, η_s [N·s/m].
+    cnw, ctw : float
+        Ball–wall normal and tangential damping η_n, η_s [N·s/m].
+    mub, muw : float
+        Ball–ball and ball–wall friction coefficients μ [-].
+    mur : float
+        Rolling friction coefficient [-].
+    length : float
+        Drum length L: end walls at z = 0 and z = L [m].
+
+    Examples
+    --------
+    The stiffness and length are the scene's; with the same restitution for
+    both, the wall damping is √2 times the ball–ball one (η ∝ √m*, effective
+    mass m for a ball on the wall, m/2 for two balls):
+
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> cp = Contact(*contact_parameters(scene).tolist())
+    >>> cp.kn == scene.material.normal_stiffness, cp.length == scene.drum.length
+    (True, True)
+    >>> scene.material.restitution_ball == scene.material.restitution_wall
+    True
+    >>> round(cp.cnw / cp.cnb, 6)
+    1.414214
+    """
+
+    r: float
+    kn: float
+    ks: float
+    cnb: float
+    ctb: float
+    cnw: float
+    ctw: float
+    mub: float
+    muw: float
+    mur: float
+    length: float
 
 
 class Stepping(NamedTuple):
-    """Time step, drum motion and the balls' common constants."""
+    """Time step, drum motion and the balls' common constants.
 
-    dt: float  #: time step [s]
-    omega: float  #: drum speed once it turns [rad/s]
-    rot_start: int  #: global step from which the drum turns [-]
-    gx: float  #: gravity, x [m/s²]
-    gy: float  #: gravity, y [m/s²]
-    gz: float  #: gravity, z [m/s²]
-    inv_m: float  #: 1 / ball mass [1/kg]
-    inv_i: float  #: 1 / ball moment of inertia [1/(kg·m²)]
-    fix_rot: bool  #: the balls' rotation is blocked
-    skin: float  #: Verlet skin [m]
-    bound_r: float  #: radius a ball centre must stay within [m]
+    Attributes
+    ----------
+    dt : float
+        Time step [s].
+    omega : float
+        Drum speed once it turns [rad/s].
+    rot_start : int
+        Global step from which the drum turns [-].
+    gx, gy, gz : float
+        Gravity [m/s²].
+    inv_m : float
+        1 / ball mass [1/kg].
+    inv_i : float
+        1 / ball moment of inertia [1/(kg·m²)].
+    fix_rot : bool
+        The balls' rotation is blocked.
+    skin : float
+        Verlet skin [m].
+    bound_r : float
+        Radius a ball centre must stay within [m].
+
+    Examples
+    --------
+    Built by ``_kernel_records`` from a :class:`DemSystem`: the 37 ball masses
+    sum to the charge mass, I = 2 m r² / 5 (solid sphere), the skin is 0.1 D_b:
+
+    >>> import math
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> sp.dt, sp.gy, sp.omega
+    (2e-05, -9.81, 0.0)
+    >>> math.isclose(system.n_balls / sp.inv_m, scene.charge_mass)
+    True
+    >>> math.isclose(1.0 / sp.inv_i, 0.4 / sp.inv_m * cp.r**2)
+    True
+    >>> round(sp.skin / (2.0 * cp.r), 12)
+    0.1
+    """
+
+    dt: float
+    omega: float
+    rot_start: int
+    gx: float
+    gy: float
+    gz: float
+    inv_m: float
+    inv_i: float
+    fix_rot: bool
+    skin: float
+    bound_r: float
 
 
 class Balls(NamedTuple):
-    """Kinematic state of the N balls (lab frame)."""
+    """Kinematic state of the N balls (lab frame).
 
-    pos: np.ndarray  #: (N, 3) centres x(t) [m]
-    vel: np.ndarray  #: (N, 3) velocities v(t − dt/2) [m/s]
-    angvel: np.ndarray  #: (N, 3) angular velocities ω(t − dt/2) [rad/s]
-    vel_new: np.ndarray  #: (N, 3) v(t + dt/2), written by the force kernel [m/s]
-    angvel_new: np.ndarray  #: (N, 3) ω(t + dt/2), written by the force kernel [rad/s]
+    Attributes
+    ----------
+    pos : ndarray (N, 3)
+        Centres x(t) [m].
+    vel : ndarray (N, 3)
+        Velocities v(t − dt/2) [m/s].
+    angvel : ndarray (N, 3)
+        Angular velocities ω(t − dt/2) [rad/s].
+    vel_new : ndarray (N, 3)
+        v(t + dt/2), written by the force kernel [m/s].
+    angvel_new : ndarray (N, 3)
+        ω(t + dt/2), written by the force kernel [rad/s].
+
+    Examples
+    --------
+    The record holds the system's own arrays (no copies):
+
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> balls.pos.shape, balls.vel.dtype
+    ((37, 3), dtype('float64'))
+    >>> balls.pos is system.pos, balls.vel is system.vel
+    (True, True)
+    """
+
+    pos: np.ndarray
+    vel: np.ndarray
+    angvel: np.ndarray
+    vel_new: np.ndarray
+    angvel_new: np.ndarray
 
 
 class BallLoads(NamedTuple):
@@ -200,18 +308,59 @@ class BallLoads(NamedTuple):
 
     The shares (``fdsh`` … ``fabs``) are written only for balls with a wall
     contact (``ncw > 0``); the recorder reads them only for those.
+
+    Attributes
+    ----------
+    fdsh : ndarray (N, 3)
+        Force of the ball on the shell (liner) [N].
+    fden : ndarray (N, 3)
+        Force of the ball on the end walls [N].
+    tdsh : ndarray (N,)
+        Torque about +z of that force on the shell [N·m].
+    tden : ndarray (N,)
+        The same on the end walls [N·m].
+    fabs : ndarray (N,)
+        Sum of the wall-contact force magnitudes [N].
+    ncw, ncb : ndarray (N,) of int32
+        Wall and ball contacts [-].
+    flying : ndarray (N,) of bool
+        The ball touches nothing.
+    apex : ndarray (N,)
+        Highest y of the current flight [m].
+    landed : ndarray (N,)
+        Drop height of a flight that ended this step, else −1 [m].
+
+    Examples
+    --------
+    Every ball–ball contact is counted by both balls, so the total is even; a
+    ball flies exactly when it touches nothing:
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> out.ncw.dtype, out.fdsh.shape
+    (dtype('int32'), (37, 3))
+    >>> int(out.ncb.sum()) % 2
+    0
+    >>> bool(np.all(out.flying == (out.ncw + out.ncb == 0)))
+    True
     """
 
-    fdsh: np.ndarray  #: (N, 3) force of the ball on the shell (liner) [N]
-    fden: np.ndarray  #: (N, 3) force of the ball on the end walls [N]
-    tdsh: np.ndarray  #: (N,) torque about +z of that force on the shell [N·m]
-    tden: np.ndarray  #: (N,) the same on the end walls [N·m]
-    fabs: np.ndarray  #: (N,) sum of the wall-contact force magnitudes [N]
-    ncw: np.ndarray  #: (N,) int32 wall contacts [-]
-    ncb: np.ndarray  #: (N,) int32 ball contacts [-]
-    flying: np.ndarray  #: (N,) bool: the ball touches nothing
-    apex: np.ndarray  #: (N,) highest y of the current flight [m]
-    landed: np.ndarray  #: (N,) drop height of a flight that ended this step, else −1 [m]
+    fdsh: np.ndarray
+    fden: np.ndarray
+    tdsh: np.ndarray
+    tden: np.ndarray
+    fabs: np.ndarray
+    ncw: np.ndarray
+    ncb: np.ndarray
+    flying: np.ndarray
+    apex: np.ndarray
+    landed: np.ndarray
 
 
 class PackedList(NamedTuple):
@@ -219,79 +368,315 @@ class PackedList(NamedTuple):
 
     Ball i's entries are ``off[i]:off[i + 1]``; ``idx`` holds ball ids (ball–ball
     list) or liner triangle ids, −1 (end wall z = 0), −2 (z = L) (wall list).
+
+    Attributes
+    ----------
+    off : ndarray (N + 1,) of int64
+        Offsets [-].
+    idx : ndarray (capacity,) of int32
+        Ids [-].
+    xi : ndarray (capacity, 3)
+        Tangential spring elongations ξ (Eq. 15) [m].
+
+    Examples
+    --------
+    ``lists`` = (ball–ball current, spare, ball–wall current, spare); the
+    ball–ball list is symmetric (both balls of a pair evaluate it):
+
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> nb = lists[0]
+    >>> nb.off.shape, int(nb.off[0]), nb.idx.dtype, nb.xi.shape == (nb.idx.size, 3)
+    ((38,), 0, dtype('int32'), True)
+    >>> pairs = {(i, int(j)) for i in range(37) for j in nb.idx[nb.off[i]:nb.off[i + 1]]}
+    >>> pairs == {(j, i) for i, j in pairs}
+    True
     """
 
-    off: np.ndarray  #: (N + 1,) int64 offsets [-]
-    idx: np.ndarray  #: (capacity,) int32 ids [-]
-    xi: np.ndarray  #: (capacity, 3) tangential spring elongations ξ (Eq. 15) [m]
+    off: np.ndarray
+    idx: np.ndarray
+    xi: np.ndarray
 
 
 class ListRows(NamedTuple):
-    """Unpacked rows the list builders fill before packing."""
+    """Unpacked rows the list builders fill before packing.
 
-    nb_row: np.ndarray  #: (N, MAX_BALL_NEIGHBOURS) int32 ball ids [-]
-    nb_rcnt: np.ndarray  #: (N,) int64 entries per row [-]
-    wl_row: np.ndarray  #: (N, n_wall) int32 wall ids [-]
-    wl_rcnt: np.ndarray  #: (N,) int64 entries per row [-]
+    Attributes
+    ----------
+    nb_row : ndarray (N, MAX_BALL_NEIGHBOURS) of int32
+        Ball ids [-].
+    nb_rcnt : ndarray (N,) of int64
+        Entries per row [-].
+    wl_row : ndarray (N, n_wall) of int32
+        Wall ids [-].
+    wl_rcnt : ndarray (N,) of int64
+        Entries per row [-].
+
+    Examples
+    --------
+    The current :class:`PackedList` is these rows, packed:
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> nb = lists[0]
+    >>> rows.nb_row.shape == (37, MAX_BALL_NEIGHBOURS)
+    True
+    >>> bool(np.array_equal(nb.off[1:], np.cumsum(rows.nb_rcnt)))
+    True
+    >>> all(np.array_equal(nb.idx[nb.off[i]:nb.off[i + 1]], rows.nb_row[i, :rows.nb_rcnt[i]])
+    ...     for i in range(37))
+    True
+    """
+
+    nb_row: np.ndarray
+    nb_rcnt: np.ndarray
+    wl_row: np.ndarray
+    wl_rcnt: np.ndarray
 
 
 class WallScratch(NamedTuple):
-    """Per-thread scratch of the one-contact-per-patch grouping (row = thread id)."""
+    """Per-thread scratch of the one-contact-per-patch grouping (row = thread id).
 
-    slot: np.ndarray  #: (T, n_wall) int64 slot of the candidate in the ball's wall list [-]
-    kind: np.ndarray  #: (T, n_wall) int64 state (0 open, 1 kept, −1 dropped; 3 end wall) [-]
-    q: np.ndarray  #: (T, n_wall, 3) closest point, drum frame [m]
-    d: np.ndarray  #: (T, n_wall) distance centre–closest point [m]
-    on: np.ndarray  #: (T, n_wall) bool: the list slot's spring is in use this step
+    Attributes
+    ----------
+    slot : ndarray (T, n_wall) of int64
+        Slot of the candidate in the ball's wall list [-].
+    kind : ndarray (T, n_wall) of int64
+        State (0 open, 1 kept, −1 dropped; 3 end wall) [-].
+    q : ndarray (T, n_wall, 3)
+        Closest point, drum frame [m].
+    d : ndarray (T, n_wall)
+        Distance centre–closest point [m].
+    on : ndarray (T, n_wall) of bool
+        The list slot's spring is in use this step.
+
+    Examples
+    --------
+    One row per numba thread, as wide as a ball's wall-candidate row:
+
+    >>> import numba
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> sc.slot.shape == (numba.config.NUMBA_NUM_THREADS, rows.wl_row.shape[1])
+    True
+    >>> sc.q.shape[2], sc.on.dtype
+    (3, dtype('bool'))
+    """
+
+    slot: np.ndarray
+    kind: np.ndarray
+    q: np.ndarray
+    d: np.ndarray
+    on: np.ndarray
 
 
 class Liner(NamedTuple):
-    """The liner triangles (static in the drum frame) and their grid."""
+    """The liner triangles (static in the drum frame) and their grid.
 
-    corners: np.ndarray  #: (M, 3, 3) triangle corners, drum frame [m]
-    tri_vid: np.ndarray  #: (M, 3) vertex ids of the triangles [-]
-    lo: np.ndarray  #: (3,) grid origin [m]
-    inv: float  #: 1 / cell size [1/m]
-    dims: np.ndarray  #: (3,) int64 cells per axis [-]
-    cell_start: np.ndarray  #: (cells + 1,) int64 offsets into ``cell_tris`` [-]
-    cell_tris: np.ndarray  #: triangle ids per cell [-]
+    Attributes
+    ----------
+    corners : ndarray (M, 3, 3)
+        Triangle corners, drum frame [m].
+    tri_vid : ndarray (M, 3)
+        Vertex ids of the triangles [-].
+    lo : ndarray (3,)
+        Grid origin [m].
+    inv : float
+        1 / cell size [1/m].
+    dims : ndarray (3,) of int64
+        Cells per axis [-].
+    cell_start : ndarray (cells + 1,) of int64
+        Offsets into ``cell_tris`` [-].
+    cell_tris : ndarray
+        Triangle ids per cell [-].
+
+    Examples
+    --------
+    The corners are the mesh's vertices; the outermost lie on the shell
+    (D = 0.8 m):
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> bool(np.array_equal(liner.corners, system.mesh.vertices[liner.tri_vid]))
+    True
+    >>> int(liner.cell_start[-1]) == liner.cell_tris.size
+    True
+    >>> round(float(np.hypot(liner.corners[..., 0], liner.corners[..., 1]).max()), 6)
+    0.4
+    """
+
+    corners: np.ndarray
+    tri_vid: np.ndarray
+    lo: np.ndarray
+    inv: float
+    dims: np.ndarray
+    cell_start: np.ndarray
+    cell_tris: np.ndarray
 
 
 class BallGrid(NamedTuple):
-    """Cell grid of the balls (lab frame) of the list rebuilds."""
+    """Cell grid of the balls (lab frame) of the list rebuilds.
 
-    lo: np.ndarray  #: (3,) grid origin [m]
-    inv: float  #: 1 / cell size [1/m]
-    dims: np.ndarray  #: (3,) int64 cells per axis [-]
-    cell_start: np.ndarray  #: (cells + 1,) int64 offsets into ``sorted_idx`` [-]
-    sorted_idx: np.ndarray  #: (N,) int64 ball ids sorted by cell [-]
-    cell_of: np.ndarray  #: (N,) int64 cell of each ball [-]
+    Attributes
+    ----------
+    lo : ndarray (3,)
+        Grid origin [m].
+    inv : float
+        1 / cell size [1/m].
+    dims : ndarray (3,) of int64
+        Cells per axis [-].
+    cell_start : ndarray (cells + 1,) of int64
+        Offsets into ``sorted_idx`` [-].
+    sorted_idx : ndarray (N,) of int64
+        Ball ids sorted by cell [-].
+    cell_of : ndarray (N,) of int64
+        Cell of each ball [-].
+
+    Examples
+    --------
+    Every ball is binned once; a cell is one diameter plus the skin (1.1 D_b):
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> bool(np.array_equal(np.sort(grid.sorted_idx), np.arange(37)))
+    True
+    >>> int(grid.cell_start[-1]), bool(grid.cell_start.size == np.prod(grid.dims) + 1)
+    (37, True)
+    >>> round(1.0 / grid.inv / (2.0 * cp.r), 12)
+    1.1
+    """
+
+    lo: np.ndarray
+    inv: float
+    dims: np.ndarray
+    cell_start: np.ndarray
+    sorted_idx: np.ndarray
+    cell_of: np.ndarray
 
 
 class Moved(NamedTuple):
-    """Displacements since the last list build, and the blow-up flags."""
+    """Displacements since the last list build, and the blow-up flags.
 
-    ref_lab: np.ndarray  #: (N, 3) centres at the last build, lab frame [m]
-    ref_cs: np.ndarray  #: (2,) cosine and sine of the drum angle at that build [-]
-    disp2: np.ndarray  #: (N,) squared displacement since then (lab or drum frame) [m²]
-    bad: np.ndarray  #: (N,) bool: not finite or outside the drum
+    Attributes
+    ----------
+    ref_lab : ndarray (N, 3)
+        Centres at the last build, lab frame [m].
+    ref_cs : ndarray (2,)
+        Cosine and sine of the drum angle at that build [-].
+    disp2 : ndarray (N,)
+        Squared displacement since then (lab or drum frame) [m²].
+    bad : ndarray (N,) of bool
+        Not finite or outside the drum.
+
+    Examples
+    --------
+    With the drum at rest (angle 0) the drum frame is the lab frame:
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)   # 37 balls
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)   # 0.1 s of falling and bouncing, drum at rest
+    >>> sp, cp, balls, out, lists, rows, sc, liner, grid, moved, rec = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> moved.ref_cs
+    array([1., 0.])
+    >>> d2 = ((system.pos - moved.ref_lab) ** 2).sum(axis=1)
+    >>> bool(np.allclose(moved.disp2, d2, rtol=0.0, atol=1e-18)), bool(moved.bad.any())
+    (True, False)
+    """
+
+    ref_lab: np.ndarray
+    ref_cs: np.ndarray
+    disp2: np.ndarray
+    bad: np.ndarray
 
 
 class Recording(NamedTuple):
-    """The recorder's buffers (:class:`Recorder`): sums over the steps of a sample."""
+    """The recorder's buffers (:class:`Recorder`): sums over the steps of a sample.
 
-    start: int  #: global step of the first recorded step [-]
-    sps: int  #: steps per sample [-]
-    fsh: np.ndarray  #: (S, 3) force on the shell [N]
-    fen: np.ndarray  #: (S, 3) force on the end walls [N]
-    tsh: np.ndarray  #: (S,) torque about +z on the shell [N·m]
-    ten: np.ndarray  #: (S,) torque about +z on the end walls [N·m]
-    fabs: np.ndarray  #: (S,) sum of the wall-contact force magnitudes [N]
-    ncw: np.ndarray  #: (S,) int64 wall contacts [-]
-    ncb: np.ndarray  #: (S,) int64 ball contacts (each pair twice) [-]
-    flights: np.ndarray  #: (F,) drop heights of the finished flights [m]
-    counters: np.ndarray  #: (2,) [number of flights, largest drop [m]]
-    min_drop: float  #: smallest drop counted as a flight [m]
+    Attributes
+    ----------
+    start : int
+        Global step of the first recorded step [-].
+    sps : int
+        Steps per sample [-].
+    fsh : ndarray (S, 3)
+        Force on the shell [N].
+    fen : ndarray (S, 3)
+        Force on the end walls [N].
+    tsh : ndarray (S,)
+        Torque about +z on the shell [N·m].
+    ten : ndarray (S,)
+        Torque about +z on the end walls [N·m].
+    fabs : ndarray (S,)
+        Sum of the wall-contact force magnitudes [N].
+    ncw : ndarray (S,) of int64
+        Wall contacts [-].
+    ncb : ndarray (S,) of int64
+        Ball contacts (each pair twice) [-].
+    flights : ndarray (F,)
+        Drop heights of the finished flights [m].
+    counters : ndarray (2,)
+        [number of flights, largest drop [m]].
+    min_drop : float
+        Smallest drop counted as a flight [m].
+
+    Examples
+    --------
+    The record holds the :class:`Recorder`'s own buffers:
+
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5)
+    >>> recorder = Recorder(n_samples=4, steps_per_sample=50, start_step=0)
+    >>> r = _kernel_records(system, recorder)[-1]
+    >>> r.fsh is recorder.fsh, r.fsh.shape, r.sps, r.start
+    (True, (4, 3), 50, 0)
+    """
+
+    start: int
+    sps: int
+    fsh: np.ndarray
+    fen: np.ndarray
+    tsh: np.ndarray
+    ten: np.ndarray
+    fabs: np.ndarray
+    ncw: np.ndarray
+    ncb: np.ndarray
+    flights: np.ndarray
+    counters: np.ndarray
+    min_drop: float
 
 
 # ---------------------------------------------------------------------------
@@ -485,16 +870,82 @@ def _ball_forces_kernel(cp, sp, theta, omega, balls, nb, wl, liner, sc, out):
     balls (no races: every ball writes its own rows; ``balls.vel``/``angvel`` are
     only read).
 
-    ``cp`` :class:`Contact`, ``sp`` :class:`Stepping`, drum angle ``theta`` [rad]
-    and speed ``omega`` [rad/s] (0 before it starts), ``balls`` :class:`Balls`,
-    ``nb``/``wl`` the ball–ball and ball–wall :class:`PackedList`, ``liner``
-    :class:`Liner`, ``sc`` :class:`WallScratch`, ``out`` :class:`BallLoads`.
-
     Every record field is read into a local before the ``prange`` loop: with
     numba 0.68 a store into an array reached inside a parallel loop through a
     NamedTuple attribute, or through a tuple unpacked there, is lost (the serial
     kernel is unaffected; ``tests/mill/test_kernel_reference.py`` catches it).
-    The helpers take and return scalars only.
+    The helpers take and return scalars only. ``ball_forces_parallel`` and
+    ``ball_forces_serial`` compile this kernel with and without threads; they
+    give bitwise the same result.
+
+    Parameters
+    ----------
+    cp : Contact
+        Contact law [m, N/m, N·s/m, -].
+    sp : Stepping
+        Time step [s], gravity [m/s²], 1/m [1/kg], 1/I [1/(kg·m²)].
+    theta : float
+        Drum angle of this step [rad].
+    omega : float
+        Drum speed of this step, 0 before it starts [rad/s].
+    balls : Balls
+        Positions [m] and velocities [m/s, rad/s]; ``vel_new`` and
+        ``angvel_new`` are overwritten.
+    nb, wl : PackedList
+        The current ball–ball and ball–wall lists; their springs ξ [m] are updated.
+    liner : Liner
+        Triangles, drum frame [m].
+    sc : WallScratch
+        Per-thread scratch (overwritten).
+    out : BallLoads
+        Overwritten with each ball's drum-load shares [N, N·m], contact counts
+        and flight state.
+
+    Returns
+    -------
+    None
+        The results are in ``balls.vel_new``, ``balls.angvel_new``, ``out``.
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    37 balls after 0.1 s of bouncing in the drum at rest. The ball–ball
+    forces cancel in pairs, so the balls' total momentum change over the step
+    is their weight minus the forces they put on the walls (Newton's third
+    law), N m g − Σ F_wall = m Σ Δv / dt:
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)
+    >>> sp, cp, balls, out, lists, rows, sc, liner, *_ = _kernel_records(
+    ...     system, Recorder(1, 1, 0))
+    >>> ball_forces_serial(cp, sp, 0.0, 0.0, balls, lists[0], lists[2], liner, sc, out)
+    >>> m, w = system.mass, out.ncw > 0
+    >>> lhs = m * (balls.vel_new - balls.vel).sum(axis=0) / sp.dt
+    >>> rhs = (system.n_balls * m * np.array(system.gravity)
+    ...        - (out.fdsh[w] + out.fden[w]).sum(axis=0))
+    >>> bool(np.allclose(lhs, rhs, rtol=1e-9, atol=1e-9)), int(out.ncb.sum()) > 0
+    (True, True)
+
+    The threaded kernel on a twin of that system gives bitwise the same:
+
+    >>> twin = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(twin, 5000)
+    >>> sp2, cp2, balls2, out2, lists2, rows2, sc2, liner2, *_ = _kernel_records(
+    ...     twin, Recorder(1, 1, 0))
+    >>> ball_forces_parallel(cp2, sp2, 0.0, 0.0, balls2, lists2[0], lists2[2], liner2,
+    ...                      sc2, out2)
+    >>> (bool(np.array_equal(balls2.vel_new, balls.vel_new)),
+    ...  bool(np.array_equal(out2.fdsh, out.fdsh)))
+    (True, True)
     """
     pos, vel, angvel, vel_new, angvel_new = balls[0], balls[1], balls[2], balls[3], balls[4]
     nb_off = nb.off
@@ -899,7 +1350,57 @@ def _advance(n_steps, step0, force_rebuild, par, sp, cp, balls, out, lists, rows
 class Recorder:
     """Output buffers of a recording of ``n_samples`` samples of ``steps_per_sample``
     steps, starting at global step ``start_step``. Values are sums over the steps
-    of each sample until :meth:`finish` divides them."""
+    of each sample until :meth:`finish` divides them.
+
+    Attributes
+    ----------
+    n_samples : int
+        Samples S [-].
+    steps_per_sample : int
+        Steps summed into one sample [-].
+    start_step : int
+        Global step of the first recorded step [-].
+    min_drop : float
+        Smallest drop counted as a flight [m].
+    flight_capacity : int
+        Flights kept (later ones are still counted) [-].
+    fsh, fen : ndarray (S, 3)
+        Sums of the force on the shell and on the end walls [N].
+    tsh, ten : ndarray (S,)
+        Sums of their torques about +z [N·m].
+    fabs : ndarray (S,)
+        Sums of the wall-contact force magnitudes [N].
+    ncw, ncb : ndarray (S,) of int64
+        Wall and ball contacts of the sample's last step [-].
+    flights : ndarray (flight_capacity,)
+        Drop heights of the finished flights [m].
+    counters : ndarray (2,)
+        [number of flights, largest drop [m]].
+
+    Examples
+    --------
+    Impulse and momentum: over the recorded steps the impulse the balls put on
+    the walls, Σ F dt, is their weight's impulse N m g T minus their momentum
+    gain (the ball–ball forces cancel):
+
+    >>> import numpy as np
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, omega=0.0)
+    >>> advance(system, 5000)
+    >>> rec = Recorder(n_samples=10, steps_per_sample=50, start_step=system.step)
+    >>> p0 = system.mass * system.vel.sum(axis=0)
+    >>> advance(system, 500, rec)
+    >>> impulse = (rec.fsh + rec.fen).sum(axis=0) * system.dt
+    >>> weight = system.n_balls * system.mass * np.array(system.gravity) * 500 * system.dt
+    >>> gain = system.mass * system.vel.sum(axis=0) - p0
+    >>> bool(np.allclose(impulse, weight - gain, rtol=1e-9, atol=1e-12))
+    True
+    >>> res = rec.finish()
+    >>> res["force_shell"].shape, res["contact_count"].dtype
+    ((10, 3), dtype('int64'))
+    """
 
     n_samples: int
     steps_per_sample: int
@@ -938,6 +1439,60 @@ class DemSystem:
     Build it with :func:`make_system`; advance it with :func:`advance`. Positions
     [m], velocities [m/s], angular velocities [rad/s] in the lab frame; the drum
     turns at ``omega`` [rad/s] from global step ``rot_start`` on.
+
+    Attributes
+    ----------
+    pos : ndarray (N, 3)
+        Ball centres x(t) [m].
+    vel, angvel : ndarray (N, 3)
+        Velocities v(t − dt/2) [m/s] and angular velocities ω(t − dt/2) [rad/s].
+    dt : float
+        Time step [s].
+    omega : float
+        Drum speed once it turns [rad/s].
+    rot_start : int
+        Global step from which the drum turns [-].
+    fp : ndarray (11,)
+        Contact parameters (:func:`contact_parameters`, the fields of
+        :class:`Contact`) [m, N/m, N·s/m, -].
+    gravity : tuple of float
+        Gravity (g_x, g_y, g_z) [m/s²].
+    mass, inertia : float
+        Ball mass [kg] and moment of inertia [kg·m²].
+    fix_rotation : bool
+        The balls' rotation is blocked.
+    skin : float
+        Verlet skin [m].
+    bound_r : float
+        Radius a ball centre must stay within [m].
+    mesh : TriangleMesh
+        The liner, drum frame [m].
+    step : int
+        Global step [-].
+    arrays : dict of str to ndarray
+        The kernels' buffers (lists, scratch, grids, per-ball loads).
+    need_rebuild : bool
+        The lists must be rebuilt before the next step.
+    rebuilds : int
+        List rebuilds so far [-].
+    parallel : bool
+        Use the threaded kernels.
+
+    Examples
+    --------
+    The drum starts turning after step 100; the clock and the drum angle follow:
+
+    >>> import math
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5, rot_start=100)
+    >>> system.n_balls, system.time, system.drum_angle
+    (37, 0.0, 0.0)
+    >>> advance(system, 600)
+    >>> math.isclose(system.time, 600 * 2e-5), math.isclose(system.drum_angle,
+    ...                                                      scene.omega * 500 * 2e-5)
+    (True, True)
     """
 
     pos: np.ndarray
@@ -977,7 +1532,44 @@ class DemSystem:
 
 
 def contact_parameters(scene) -> np.ndarray:
-    """The float parameter vector of the kernels from a scene (damping from e)."""
+    """The float parameter vector of the kernels from a scene (damping from e).
+
+    Parameters
+    ----------
+    scene : MillScene
+        Its ball radius [m], material (K_n, K_s [N/m], restitution e, friction
+        [-]), ball mass [kg] and drum length [m].
+
+    Returns
+    -------
+    ndarray (11,)
+        The fields of :class:`Contact`, in order: r [m], K_n, K_s [N/m], the
+        ball–ball and ball–wall dampings η_n, η_s [N·s/m] (effective mass m/2
+        and m), μ_ball, μ_wall, μ_roll [-], L [m].
+
+    References
+    ----------
+    .. [1] C. Thornton, S. J. Cummins and P. W. Cleary, "An investigation of
+       the comparative behaviour of alternative contact force models during
+       inelastic collisions", *Powder Technology* 233 (2013) 30-46,
+       doi:10.1016/j.powtec.2012.08.012.
+
+    Examples
+    --------
+    The ball–ball normal damping by hand, η_n = 2 ζ √(K_n m/2) with
+    ζ = −ln e / √(π² + ln² e):
+
+    >>> import math
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> fp = contact_parameters(scene)
+    >>> fp.shape
+    (11,)
+    >>> e, k = scene.material.restitution_ball, scene.material.normal_stiffness
+    >>> zeta = -math.log(e) / math.sqrt(math.pi**2 + math.log(e) ** 2)
+    >>> math.isclose(Contact(*fp).cnb, 2.0 * zeta * math.sqrt(k * scene.ball_mass / 2.0))
+    True
+    """
     mat = scene.material
     m = scene.ball_mass
     mb = effective_mass(m, m)
@@ -1016,10 +1608,47 @@ def make_system(scene, positions: np.ndarray, *, dt: float,
                 fix_rotation: bool = False) -> DemSystem:
     """Build the engine state for ``scene`` with balls at ``positions`` (N, 3) [m].
 
-    ``mesh`` replaces the scene's liner (tests use e.g. a tilted plane);
-    ``omega`` [rad/s] replaces the scene's drum speed (0 = drum at rest);
-    ``gravity`` [m/s²] replaces ``(0, −g, 0)``; ``fix_rotation`` blocks the balls'
-    rotation (a sliding block instead of a rolling sphere).
+    Parameters
+    ----------
+    scene : MillScene
+        Drum, liner, balls, material, drum speed.
+    positions : ndarray (N, 3)
+        Ball centres, lab frame [m] (copied).
+    dt : float
+        Time step [s].
+    velocities, angular_velocities : ndarray (N, 3), optional
+        Initial v(−dt/2) [m/s] and ω(−dt/2) [rad/s]; default zero.
+    mesh : TriangleMesh, optional
+        Replaces the scene's liner (tests use e.g. a tilted plane) [m].
+    omega : float, optional
+        Replaces the scene's drum speed (0 = drum at rest) [rad/s].
+    rot_start : int
+        Global step from which the drum turns [-].
+    gravity : tuple of float, optional
+        Replaces ``(0, −g, 0)`` [m/s²].
+    fix_rotation : bool
+        Block the balls' rotation (a sliding block instead of a rolling sphere).
+
+    Returns
+    -------
+    DemSystem
+        At step 0, lists to be built on the first step, serial kernels.
+
+    Examples
+    --------
+    The 37 ball masses sum to the charge mass; the skin is 0.1 D_b:
+
+    >>> import math
+    >>> from gearvib.mill.packing import initial_packing
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> system = make_system(scene, initial_packing(scene, 0), dt=2e-5)
+    >>> math.isclose(system.n_balls * system.mass, scene.charge_mass)
+    True
+    >>> system.omega == scene.omega, system.gravity, round(system.skin / 0.05, 12)
+    (True, (0.0, -9.81, 0.0), 0.1)
+    >>> system.arrays["nb_row"].shape, system.need_rebuild
+    ((37, 24), True)
     """
     pos = np.ascontiguousarray(positions, dtype=np.float64).copy()
     n = pos.shape[0]
@@ -1113,7 +1742,50 @@ def _kernel_records(system: DemSystem, rec: Recorder) -> tuple:
 
 
 def advance(system: DemSystem, n_steps: int, recorder: Recorder | None = None) -> None:
-    """Integrate ``n_steps`` steps in place; raise :class:`EngineError` on a blow-up."""
+    """Integrate ``n_steps`` steps in place; raise :class:`EngineError` on a blow-up.
+
+    Parameters
+    ----------
+    system : DemSystem
+        Advanced in place (positions [m], velocities [m/s, rad/s], lists, step).
+    n_steps : int
+        Steps of ``system.dt`` [s] to take; none if ≤ 0 [-].
+    recorder : Recorder, optional
+        Adds the drum loads [N, N·m], contact counts and flights of the steps
+        it records.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    gearvib.errors.EngineError
+        A ball is not finite or left the drum, or a candidate list overflowed.
+
+    References
+    ----------
+    .. [1] P. A. Cundall and O. D. L. Strack, "A discrete numerical model for
+       granular assemblies", *Géotechnique* 29 (1979) 47-65,
+       doi:10.1680/geot.1979.29.1.47.
+
+    Examples
+    --------
+    One ball falling freely from rest in the drum's centre: the leapfrog
+    (Eq. 16) gives v(t_k + dt/2) = −g k dt and y_k = −g dt² k (k + 1) / 2 exactly:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from gearvib.mill.scene import MillScene
+    >>> scene = MillScene.from_operating_point(fill=0.02)
+    >>> one = make_system(scene, np.array([[0.0, 0.0, 0.2]]), dt=1e-4, omega=0.0)
+    >>> advance(one, 1000)
+    >>> g, dt, k = scene.gravity, 1e-4, 1000
+    >>> math.isclose(one.pos[0, 1], -0.5 * g * dt**2 * k * (k + 1), rel_tol=1e-12)
+    True
+    >>> math.isclose(one.vel[0, 1], -g * k * dt, rel_tol=1e-12), one.step
+    (True, 1000)
+    """
     if n_steps <= 0:
         return
     rec = recorder if recorder is not None else _NO_RECORDER
