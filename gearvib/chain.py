@@ -372,14 +372,35 @@ def components_stage(case: GearboxCase, forces: MillForces | None, *,
 def indicators_stage(comp: Components, *, rpm: float, teeth: int, teeth_mate: int,
                      cracked: str = "gear",
                      channels: Sequence[str] | None = None) -> dict[str, dict[str, float]]:
-    """Every indicator of :func:`gearvib.signals.indicators` for each channel of the signal."""
+    """Every indicator of :func:`gearvib.signals.indicators` for each channel of the signal.
+
+    Parameters
+    ----------
+    comp : Components
+        The case's signal (channels × samples) and its sampling rate [Hz].
+    rpm : float
+        Input-shaft speed [rpm] (the run setting; converted to Hz here).
+    teeth, teeth_mate : int
+        Teeth of the cracked gear and of its mate [-].
+    cracked : {"gear", "mate"}
+        Which of the two carries the crack.
+    channels : sequence of str, optional
+        Only these channels (default: all of ``comp.channels``).
+
+    Returns
+    -------
+    dict
+        Channel name -> indicator name -> value (JSON-ready; NaN as None).
+        All channels go through one N-D call (``axis=-1``), which equals one
+        call per channel.
+    """
     from gearvib.signals import indicators
 
-    out: dict[str, dict[str, float]] = {}
-    for i, ch in enumerate(comp.channels):
-        if channels is not None and ch not in channels:
-            continue
-        out[ch] = plain(indicators(comp.signal[i], comp.fs, rotation_frequency=rpm / 60.0,
-                                   teeth=teeth, teeth_mate=teeth_mate, cracked=cracked),
-                        nan_to_none=True)
-    return out
+    idx = [i for i, ch in enumerate(comp.channels) if channels is None or ch in channels]
+    if not idx:
+        return {}
+    values = indicators(np.asarray(comp.signal)[idx], comp.fs, rotation_frequency=rpm / 60.0,
+                        teeth=teeth, teeth_mate=teeth_mate, cracked=cracked, axis=-1)
+    return {comp.channels[i]: plain({k: float(v[j]) for k, v in values.items()},
+                                    nan_to_none=True)
+            for j, i in enumerate(idx)}

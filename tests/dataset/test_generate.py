@@ -256,3 +256,23 @@ def test_lazy_access_reads_the_same_arrays(tmp_path, no_mill):
     g = ds.lazy(cid)
     np.testing.assert_array_equal(g["signal"][1, :100], ds.components(cid)["signal"][1, :100])
     assert ds.row(cid)["case_id"] == cid
+
+
+def test_indicators_stage_one_nd_call_equals_a_call_per_channel():
+    """The stage's single N-D call gives, channel by channel, the 1-D call's values."""
+    from gearvib.chain import Components, indicators_stage
+    from gearvib.signals import indicators
+
+    rng = np.random.default_rng(5)
+    sig = rng.normal(size=(3, 20000))
+    zero = np.zeros_like(sig)
+    comp = Components(channels=("node4_x", "node4_y", "node5_y"), fs=20000.0, healthy=zero,
+                      crack=zero, mill=zero, noise=sig, signal=sig)
+    ind = indicators_stage(comp, rpm=500.0, teeth=66, teeth_mate=59,
+                           channels=("node4_y", "node5_y"))
+    assert list(ind) == ["node4_y", "node5_y"]
+    for i, ch in ((1, "node4_y"), (2, "node5_y")):
+        one = indicators(sig[i], 20000.0, rotation_frequency=500.0 / 60.0, teeth=66,
+                         teeth_mate=59)
+        for k, v in one.items():
+            assert (ind[ch][k] is None and np.isnan(v)) or ind[ch][k] == v, (ch, k)
