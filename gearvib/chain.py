@@ -244,7 +244,9 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
         :data:`gearvib.progress.Progress` (None/False silent, True a bar, a
         callable receiving the fraction done).
     threads : int, optional
-        Threads for the engine (results do not depend on it); default: the
+        Threads for the engine, used only by an engine whose result does not
+        depend on them (``Engine.thread_independent``; Yade keeps the run
+        settings' own, its only repeatable run being one thread); default: the
         run settings' own.
     log_path : path, optional
         The engine's log file (engines that write one: ``log_suffix`` in
@@ -270,7 +272,9 @@ def mill_stage(case: MillCase, *, cache: StageCache | None = None,
     from gearvib.mill.engines import get_engine
 
     engine = get_engine(case.engine)
-    run = case.run if threads is None else dataclasses.replace(case.run, threads=threads)
+    # another thread count only where it cannot change the result (the cache key has none)
+    run = (case.run if threads is None or not engine.thread_independent
+           else dataclasses.replace(case.run, threads=threads))
     extra = {"log_path": Path(log_path)} if (log_path and engine.accepts("log_path")) else {}
     result = engine.run(case.scene, run, progress=progress, **extra)
     forces = result.to_forces()

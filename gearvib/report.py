@@ -333,7 +333,7 @@ def _plot_evaluation(res: ReportResult, paper_ds: Any) -> str:
     """ROC AUC of each indicator, crack level vs healthy, without and with the mill."""
     import pandas as pd
 
-    from gearvib.signals import evaluate_indicators, indicator_table
+    from gearvib.signals import INDICATOR_NAMES, evaluate_indicators, indicator_table
 
     ch = paper_ds.channels.index(res.settings.channel)
     rows, sigs = [], []
@@ -347,7 +347,8 @@ def _plot_evaluation(res: ReportResult, paper_ds: Any) -> str:
     first = res.oracle.iloc[0]
     table = indicator_table(pd.DataFrame(rows), sigs, fs=float(first["fs"]),
                             teeth=int(first["teeth"]), teeth_mate=int(first["teeth_mate"]))
-    ev = evaluate_indicators(table, severity="severity", environment="environment")
+    names = [c for c in INDICATOR_NAMES if c in table.columns]  # not the speed column
+    ev = evaluate_indicators(table, names, severity="severity", environment="environment")
     path = res.out / "indicator_evaluation.png"
     ev.savefig(path)
     res.classifiers.setdefault("indicator_ranking", ev.ranking.head(8).to_dict("records"))

@@ -67,3 +67,20 @@ def test_the_gearbox_reports_fractions_and_the_same_result():
     _fractions_ok(seen)
     b = simulate(duration=0.02, fs=20000.0)
     np.testing.assert_array_equal(a.acceleration, b.acceleration)
+
+
+@pytest.mark.parametrize("progress", [None, False, True, "callable"])
+def test_run_embedded_takes_every_meaning_of_progress(progress, capsys):
+    """run_embedded accepts the package's one meaning of ``progress`` (it used to
+    call a bool); a callable sees fractions rising to exactly 1."""
+    from gearvib.mill import MillScene, RunSettings
+    from gearvib.mill.engine_embedded import run_embedded
+
+    seen: list[float] = []
+    arg = seen.append if progress == "callable" else progress
+    r = run_embedded(MillScene.from_operating_point(fill=0.02),
+                     RunSettings(duration=0.02, settle_time=0.05, warmup=0.0,
+                                 output_rate=1000.0), progress=arg)
+    assert r.n_balls == 37
+    if progress == "callable":
+        assert seen and seen[-1] == 1.0 and seen == sorted(seen)

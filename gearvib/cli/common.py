@@ -57,13 +57,14 @@ def add_engine(p: argparse.ArgumentParser, default: str | None = "embedded",
                what: str = "DEM engine") -> None:
     """``--engine``: the choices and their descriptions read from the engine
     registry (:mod:`gearvib.mill.engines`) when the parser is built."""
-    from gearvib.mill.engines import engines
+    from gearvib.mill.engines import engine_descriptions, engine_names
 
-    reg = engines()
+    reg = engine_descriptions()  # an engine that cannot load is still listed, not fatal
     d = "the designs'" if default is None else default
-    p.add_argument("--engine", choices=tuple(reg), default=default,
-                   help=f"{what}: " + "; ".join(f"{k}: {e.description}".replace("%", "%%")
-                                                for k, e in reg.items()) + f" (default: {d})")
+    text = "; ".join(f"{k}: {e.description if not isinstance(e, str) else '(unavailable)'}"
+                     for k, e in reg.items()).replace("%", "%%")
+    p.add_argument("--engine", choices=engine_names(), default=default,
+                   help=f"{what}: {text} (default: {d})")
 
 
 def add_seed(p: argparse.ArgumentParser, default: int = 0) -> None:

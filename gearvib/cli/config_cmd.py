@@ -71,7 +71,7 @@ def run_settings() -> dict[str, list[tuple[str, Any, str, str]]]:
                 continue
             if a.help == argparse.SUPPRESS or (a.help or "").startswith("deprecated"):
                 continue
-            text = a.help or ""
+            text = (a.help or "").replace("%%", "%")  # argparse escapes a literal %
             unit = next((u for u in _UNIT_RE.findall(text) if "." not in u and len(u) <= 12),
                         "-")
             default = a.default

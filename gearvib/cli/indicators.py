@@ -45,7 +45,7 @@ def _get(d: Any, *path: str) -> Any:
 
 
 #: names the layers below give parameters -> the flags of this command
-FLAGS = {"rpm": "--rpm", "rotation_frequency": "--rpm", "teeth": "--teeth",
+FLAGS = {"rpm": "--rpm", "teeth": "--teeth",
          "teeth_mate": "--teeth-mate",
          "cracked": "--cracked", "band": "--band", "fs": "--fs"}
 
@@ -167,6 +167,9 @@ def run(args: argparse.Namespace) -> int:
                          teeth_mate=g["teeth_mate"],
                          cracked=g["cracked"], band=args.band)
     except ParameterError as exc:
+        if exc.name == "rotation_frequency":  # the layer below works in Hz, the flag in rpm
+            raise ParameterError("--rpm", g["rpm"], f"{exc.valid} (at {g['rpm'] / 60.0:g} Hz; "
+                                 "check --band and --teeth too)") from None
         if exc.name != "signal":
             raise
         raise ParameterError(f"channel {name} of {args.file}", exc.value, exc.valid) from None

@@ -43,9 +43,10 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_fs(p, 10000.0, "output rate of the drum forces")
     p.add_argument("--dt", type=float, default=None, metavar="S",
                    help="time step [s] (default: safety x critical step, Eq. 17)")
-    from gearvib.mill.engines import engines
+    from gearvib.mill.engines import engine_descriptions
 
-    takes = ", ".join(n for n, e in engines().items() if e.accepts("timeout")) or "none"
+    takes = ", ".join(n for n, e in engine_descriptions().items()
+                      if not isinstance(e, str) and e.accepts("timeout")) or "none"
     p.add_argument("--timeout", type=float, default=None, metavar="S",
                    help=f"with an engine that takes a timeout ({takes}): stop it after S "
                         "wall-clock seconds [s]")
@@ -121,7 +122,7 @@ def _writable_dir(name: str, path: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gearvib.io import check_output_path
-    from gearvib.mill.engines import engines, get_engine
+    from gearvib.mill.engines import engine_descriptions, get_engine
     from gearvib.mill.liner import liner_mesh
 
     inputs = [("--config", args.config)]
@@ -133,7 +134,8 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--result", args.result, "must differ from --out")
     engine = get_engine(args.engine)
     if args.timeout is not None and not engine.accepts("timeout"):
-        takes = [n for n, e in engines().items() if e.accepts("timeout")]
+        takes = [n for n, e in engine_descriptions().items()
+                 if not isinstance(e, str) and e.accepts("timeout")]
         raise ParameterError("--timeout", args.timeout, f"must come with an --engine that takes "
                              f"a timeout ({', '.join(takes) or 'none registered'}); the "
                              f"{args.engine} engine does not (stop it with Ctrl-C)")

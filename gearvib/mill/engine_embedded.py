@@ -99,7 +99,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -107,7 +106,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from gearvib.errors import EngineError, ParameterError
+from gearvib.errors import EngineError, ParameterError, check_int
 from gearvib.mill.contact import (
     damping_coefficient,
     effective_mass,
@@ -132,6 +131,7 @@ from gearvib.mill.neighbours import (
 )
 from gearvib.mill.packing import initial_packing
 from gearvib.mill.result import MillResult
+from gearvib.progress import Progress, check_progress, fraction_progress
 
 #: capacity of a ball's ball-neighbour list (12 touching + skin) [-]
 MAX_BALL_NEIGHBOURS = 24
@@ -1838,7 +1838,7 @@ def _parallel_floor() -> int:
     return PARALLEL_MIN_BALLS_OMP if layer == "omp" else PARALLEL_MIN_BALLS
 
 
-def run_embedded(scene, settings, progress: Callable[[float], None] | None = None, *,
+def run_embedded(scene, settings, progress: Progress = None, *,
                  positions: np.ndarray | None = None, threads: int | None = None,
                  parallel: bool | None = None) -> MillResult:
     """Run ``scene`` with the embedded engine: fill, settle, warm up, record.
@@ -1847,8 +1847,10 @@ def run_embedded(scene, settings, progress: Callable[[float], None] | None = Non
     ----------
     scene : MillScene
     settings : RunSettings
-    progress : callable, optional
-        Called with the fraction done (0..1) after each chunk of steps.
+    progress : None, bool or callable
+        :data:`gearvib.progress.Progress`: None/False silent, True a bar on
+        stderr, a callable receiving the fraction done (0..1) after each
+        chunk of steps.
     positions : ndarray (N, 3), optional
         Start positions [m] instead of :func:`~gearvib.mill.packing.initial_packing`.
     threads : int, optional
@@ -1890,10 +1892,18 @@ def run_embedded(scene, settings, progress: Callable[[float], None] | None = Non
     t_wall = time.perf_counter()
     mesh = liner_mesh(scene)  # validates an imported mesh before any work
     dt, sps = choose_time_step(scene, settings)
-    pos0 = initial_packing(scene, settings.seed) if positions is None else positions
+    check_progress(progress)
+    if positions is None:
+        pos0 = initial_packing(scene, settings.seed)
+    else:
+        try:
+            pos0 = np.asarray(positions, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError("positions", type(positions).__name__,
+                                 "must be an (N, 3) array of positions [m]") from None
     if pos0.ndim != 2 or pos0.shape[1] != 3:
         raise ParameterError("positions", f"shape {pos0.shape}", "must be (N, 3)")
-    nthreads = settings.threads if threads is None else int(threads)
+    nthreads = settings.threads if threads is None else check_int("threads", threads, 0, 4096)
     old_threads = numba.get_num_threads()
     if nthreads > 0:
         numba.set_num_threads(min(nthreads, numba.config.NUMBA_NUM_THREADS))
@@ -1920,20 +1930,20 @@ def run_embedded(scene, settings, progress: Callable[[float], None] | None = Non
         snaps_p: list[np.ndarray] = []
         snaps_v: list[np.ndarray] = []
         rec_start = n_settle + n_warm
-        while system.step < total:
-            n = min(chunk, total - system.step)
-            if system.step < rec_start:
-                n = min(n, rec_start - system.step)
-            else:
-                into = system.step - rec_start
-                n = min(n, k_snap - into % k_snap)
-            advance(system, n, rec)
-            if system.step >= rec_start and (system.step - rec_start) % k_snap == 0:
-                snaps_t.append((system.step - rec_start) * dt)
-                snaps_p.append(system.pos.copy())
-                snaps_v.append(system.vel.copy())
-            if progress is not None:
-                progress(system.step / total)
+        with fraction_progress(progress, desc="mill") as update:
+            while system.step < total:
+                n = min(chunk, total - system.step)
+                if system.step < rec_start:
+                    n = min(n, rec_start - system.step)
+                else:
+                    into = system.step - rec_start
+                    n = min(n, k_snap - into % k_snap)
+                advance(system, n, rec)
+                if system.step >= rec_start and (system.step - rec_start) % k_snap == 0:
+                    snaps_t.append((system.step - rec_start) * dt)
+                    snaps_p.append(system.pos.copy())
+                    snaps_v.append(system.vel.copy())
+                update(system.step / total)
         out = rec.finish()
         wall = time.perf_counter() - t_wall
         n_balls = system.n_balls

@@ -9,6 +9,9 @@ An engine is any object with
 * ``log_suffix`` (optional, default ``None``) — the suffix of the log file it
   writes when given ``log_path`` (``gearvib mill`` puts it next to the
   forces file: ``forces.yade.log``); ``None``: it writes no log;
+* ``thread_independent`` (optional, default ``False``) — whether its result
+  is the same at any thread count, so that a caller (a Dask worker) may set
+  the threads; otherwise the run settings' own are kept;
 * ``run(scene, settings, *, progress=None, **options) -> MillResult`` —
   ``progress`` as everywhere in gearvib (:data:`gearvib.progress.Progress`:
   None/False silent, True a bar on stderr, a callable receiving the fraction
@@ -42,7 +45,7 @@ from gearvib.errors import ParameterError, check_choice
 from gearvib.mill.result import MillResult
 from gearvib.mill.scene import MillScene
 from gearvib.mill.settings import RunSettings
-from gearvib.progress import Progress, check_progress, fraction_progress
+from gearvib.progress import Progress, check_progress
 
 #: the engine value of a case without a mill record (the gearbox under a constant
 #: torque): a design-level choice of :mod:`gearvib.dataset.design`, not an engine
@@ -68,6 +71,9 @@ class Engine:
         Suffix of the log written when ``log_path`` is given (None: no log).
     impl : object
         The engine object (``impl.run(scene, settings, progress=..., **options)``).
+    thread_independent : bool
+        Its result is the same at any thread count (the run settings' ``threads``
+        may then be changed freely, e.g. to a Dask worker's share of cores).
 
     Examples
     --------
@@ -81,6 +87,7 @@ class Engine:
     options: Mapping[str, str] = field(default_factory=dict)
     log_suffix: str | None = None
     impl: Any = None
+    thread_independent: bool = False
 
     def accepts(self, option: str) -> bool:
         """Whether ``run`` takes the keyword ``option``.
@@ -140,15 +147,14 @@ class EmbeddedEngine:
         "parallel": "force the parallel (True) or serial (False) kernels",
     })
     log_suffix = None
+    thread_independent = True
 
     def run(self, scene: MillScene, settings: RunSettings, *, progress: Progress = None,
             **options: Any) -> MillResult:
         """:func:`gearvib.mill.engine_embedded.run_embedded` with a :data:`Progress`."""
         from gearvib.mill.engine_embedded import run_embedded
 
-        with fraction_progress(progress, desc="mill") as update:
-            return run_embedded(scene, settings, progress=update if progress else None,
-                                **options)
+        return run_embedded(scene, settings, progress=progress, **options)
 
 
 class YadeEngine:
@@ -175,6 +181,7 @@ class YadeEngine:
         "dedupe_rate": "rate of the one-contact-per-surface-patch pass [Hz]",
     })
     log_suffix = ".yade.log"
+    thread_independent = False  # only -j1 is repeatable (docs/yade.md)
 
     def run(self, scene: MillScene, settings: RunSettings, *, progress: Progress = None,
             **options: Any) -> MillResult:
@@ -307,7 +314,8 @@ def get_engine(name: str) -> Engine:
     desc = str(getattr(impl, "description", "") or "").strip().splitlines()
     return Engine(name=name, description=desc[0] if desc else "",
                   options=MappingProxyType(dict(getattr(impl, "options", {}) or {})),
-                  log_suffix=getattr(impl, "log_suffix", None), impl=impl)
+                  log_suffix=getattr(impl, "log_suffix", None), impl=impl,
+                  thread_independent=bool(getattr(impl, "thread_independent", False)))
 
 
 def engines() -> dict[str, Engine]:
@@ -319,6 +327,35 @@ def engines() -> dict[str, Engine]:
     True
     """
     return {n: get_engine(n) for n in engine_names()}
+
+
+def engine_descriptions() -> dict[str, Engine | str]:
+    """Every registered engine, name -> :class:`Engine`, or the reason it cannot load.
+
+    Unlike :func:`engines` it never raises: an engine whose module is missing
+    (an optional dependency not installed) is described by the error's text,
+    so that building a command line or a help text does not fail for it.
+
+    Returns
+    -------
+    dict
+        Name -> :class:`Engine`, or -> ``str`` (why it could not be loaded).
+
+    Examples
+    --------
+    >>> register_engine("broken", "no_such_module:Engine")
+    >>> d = engine_descriptions()
+    >>> d["embedded"].name, "could not be loaded" in d["broken"]
+    ('embedded', True)
+    >>> unregister_engine("broken")
+    """
+    out: dict[str, Engine | str] = {}
+    for n in engine_names():
+        try:
+            out[n] = get_engine(n)
+        except ParameterError as exc:
+            out[n] = str(exc)
+    return out
 
 
 register_engine("embedded", EmbeddedEngine())

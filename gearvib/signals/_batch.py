@@ -39,7 +39,7 @@ def check_axis(axis: Any, ndim: int) -> int:
     return int(axis) % ndim
 
 
-def check_signal_nd(x: Any, name: str, min_length: int) -> np.ndarray:
+def check_signal_nd(x: Any, name: str) -> np.ndarray:
     """``x`` as a float array of >= 2 dims, non-empty and finite (the 1-D checks, batched)."""
     try:
         a = np.asarray(x, dtype=float)
@@ -121,7 +121,7 @@ def batched(*, name: str = "signal", min_length: int = 1, per_row: Sequence[str]
                 if ndim == 1:
                     check_axis(axis, 1)
                 return core(*args, **kwargs)
-            a = check_signal_nd(x, name, min_length)
+            a = check_signal_nd(x, name)
             ax = check_axis(axis, a.ndim)
             if a.shape[ax] < min_length:
                 raise ParameterError(name, f"{a.shape[ax]} samples along axis {axis}",

@@ -1,6 +1,6 @@
 """scikit-learn transformer: a set of signals -> a table of condition indicators.
 
-``IndicatorTransformer(fs, rotation_frequency, teeth, ...)`` follows the
+``IndicatorTransformer(fs, *, rotation_frequency, teeth, ...)`` follows the
 scikit-learn conventions (parameters stored untouched in ``__init__``,
 learnt state in attributes ending with ``_``, ``fit`` returns ``self``), so
 it clones, and it works as the first step of a
@@ -107,7 +107,7 @@ class IndicatorTransformer(TransformerMixin, BaseEstimator):
     ['rms', 'kurtosis']
     """
 
-    def __init__(self, fs: float = 20000.0, rotation_frequency: float = 500.0 / 60.0,
+    def __init__(self, fs: float = 20000.0, *, rotation_frequency: float = 500.0 / 60.0,
                  teeth: int = 66, teeth_mate: int | None = None, cracked: str = "gear",
                  indicators: Sequence[str] | None = None,
                  band: tuple[float, float] | None = None) -> None:

@@ -161,3 +161,32 @@ def test_surface_angle_is_one_shared_constant():
 
     assert engine_embedded.SURFACE_ANGLE is contact_model.SURFACE_ANGLE
     assert yade._patch_angle() == contact_model.SURFACE_ANGLE == math.radians(30.0)
+
+
+@pytest.mark.parametrize("independent", [True, False])
+def test_chain_sets_the_threads_only_of_a_thread_independent_engine(independent):
+    """A Dask worker's thread count may replace the run settings' only where the
+    result cannot depend on it (Yade: only one thread is repeatable)."""
+    from gearvib.chain import MillCase, mill_stage
+
+    seen = []
+
+    class Recorder:
+        description = "records the threads it is given (test engine)"
+        options: dict = {}
+        thread_independent = independent
+
+        def run(self, scene, settings, *, progress=None):
+            seen.append(settings.threads)
+            raise RuntimeError("stop here")  # the threads are all this test needs
+
+    register_engine("threads-probe", Recorder())
+    try:
+        case = MillCase(scene=MillScene(), run=RunSettings(threads=1), engine="threads-probe")
+        with pytest.raises(RuntimeError, match="stop here"):
+            mill_stage(case, threads=4)
+    finally:
+        unregister_engine("threads-probe")
+    assert seen == [4 if independent else 1]
+    assert get_engine("embedded").thread_independent
+    assert not get_engine("yade").thread_independent

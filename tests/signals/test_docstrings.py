@@ -35,22 +35,27 @@ def test_module_declares_its_public_api(mod):
     assert public <= set(mod.__all__), f"public but not in __all__: {public - set(mod.__all__)}"
 
 
+def _missing(name, obj) -> list[str]:
+    """What the numpydoc rule finds missing in ``obj``'s docstring."""
+    missing = []
+    doc = inspect.getdoc(obj) or ""
+    lines = doc.splitlines()
+    has_examples = any(a.strip() == "Examples" and b.strip().startswith("---")
+                       for a, b in zip(lines, lines[1:], strict=False))
+    if not has_examples or ">>> " not in doc.split("Examples", 1)[-1]:
+        missing.append(f"{name}: no Examples section with >>>")
+    if inspect.isfunction(obj):
+        params = [p for p in inspect.signature(obj).parameters if p not in ("self",)]
+        if params and "Parameters\n----------" not in doc:
+            missing.append(f"{name}: no Parameters section")
+        if "Returns\n-------" not in doc:
+            missing.append(f"{name}: no Returns section")
+    return missing
+
+
 @pytest.mark.parametrize("mod", MODULES, ids=lambda m: m.__name__)
 def test_every_public_callable_has_numpydoc_sections_and_an_example(mod):
-    missing = []
-    for name, obj in _public(mod):
-        doc = inspect.getdoc(obj) or ""
-        lines = doc.splitlines()
-        has_examples = any(a.strip() == "Examples" and b.strip().startswith("---")
-                           for a, b in zip(lines, lines[1:], strict=False))
-        if not has_examples or ">>> " not in doc.split("Examples", 1)[-1]:
-            missing.append(f"{name}: no Examples section with >>>")
-        if inspect.isfunction(obj):
-            params = [p for p in inspect.signature(obj).parameters if p not in ("self",)]
-            if params and "Parameters\n----------" not in doc:
-                missing.append(f"{name}: no Parameters section")
-            if "Returns\n-------" not in doc:
-                missing.append(f"{name}: no Returns section")
+    missing = [m for name, obj in _public(mod) for m in _missing(name, obj)]
     assert not missing, "\n".join(missing)
 
 
@@ -58,5 +63,26 @@ def test_the_checker_sees_a_missing_example():
     def f(x):
         """Just a summary."""
 
-    doc = inspect.getdoc(f)
-    assert "Examples" not in doc
+    def g(x):
+        """Summary.
+
+        Parameters
+        ----------
+        x : float
+            A value [m].
+
+        Returns
+        -------
+        float
+            The same [m].
+
+        Examples
+        --------
+        >>> g(1.0)
+        1.0
+        """
+        return x
+
+    assert _missing("f", f) == ["f: no Examples section with >>>", "f: no Parameters section",
+                                "f: no Returns section"]
+    assert _missing("g", g) == []
