@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from gearvib.errors import ParameterError
+from gearvib.gearing import mesh_frequency  # noqa: F401  (re-exported: the one mesh frequency)
 
 
 def pitch_radius(module: float, teeth: int) -> float:
@@ -122,38 +123,6 @@ def contact_ratio(
     return float(path / (np.pi * module * np.cos(pressure_angle)))
 
 
-def mesh_frequency(*, teeth: int, rotation_frequency: float) -> float:
-    """Gear mesh frequency Gmf = Z f_rot [Hz] of ``teeth`` teeth turning at ``rotation_frequency``.
-
-    The one mesh frequency of the package (``gearvib.signals`` imports it).
-    Keyword-only, so that no positional call of an older argument order
-    (``(rpm, teeth)``) can be read silently in this one.
-
-    Parameters
-    ----------
-    teeth : int
-        Number of teeth Z [-].
-    rotation_frequency : float
-        Rotation frequency of the gear's shaft [Hz] (rpm / 60).
-
-    Returns
-    -------
-    float
-        Mesh frequency [Hz].
-
-    References
-    ----------
-    .. [1] R. B. Randall, *Vibration-based Condition Monitoring*, Wiley, 2011,
-       §2.2.4, doi:10.1002/9780470977668.
-
-    Examples
-    --------
-    66 teeth at 500 rpm (paper §4.2):
-
-    >>> print(f"{mesh_frequency(teeth=66, rotation_frequency=500 / 60):.6f}")
-    550.000000
-    """
-    return teeth * rotation_frequency
 
 
 def stiffness_levels(mean: float, ratio: float, eps: float) -> tuple[float, float]:

@@ -6,7 +6,7 @@ teeth on the shaft whose rotation frequency is ``rotation_frequency`` [Hz]
 teeth, rotation frequency ``f · teeth / teeth_mate``). Its shaft gives the
 TSA, the regular/residual/difference signals and the rotation frequency of
 the envelope-spectrum SNR. The mesh frequency is ``f_m = teeth · f`` [Hz]
-(:func:`gearvib.model.mesh.mesh_frequency`: 550 Hz for 66 teeth at 500 rpm).
+(:func:`gearvib.gearing.mesh_frequency`: 550 Hz for 66 teeth at 500 rpm).
 
 ``names=`` picks the indicators to compute; the expensive stages (TSA,
 STFT spectral kurtosis, kurtogram, envelope SNR, non-synchronous part) run
@@ -47,7 +47,7 @@ from typing import Any
 import numpy as np
 
 from gearvib.errors import ParameterError, check_choice
-from gearvib.model.mesh import mesh_frequency
+from gearvib.gearing import mesh_frequency
 from gearvib.signals import gear_indicators as gi
 from gearvib.signals import statistics as st
 from gearvib.signals._batch import batched
