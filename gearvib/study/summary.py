@@ -45,12 +45,14 @@ def load_result(path: str | Path = COMMITTED_RESULT) -> dict[str, Any] | None:
 
 
 def later_runs(path: str | Path, result: dict[str, Any]) -> dict[str, dict[str, Any]]:
-    """Variants the result skipped that were run later on their own, in the quick setting.
+    """Variants the result skipped that were run later on their own.
 
-    ``gearvib study DESIGN --quick --variant NAME --json`` writes a result of one
-    variant; committed beside the full result as ``<stem>.quick.<NAME>.result.json``
+    ``gearvib study DESIGN --variant NAME --json`` (the full settings: every seed) or
+    ``... --quick --variant NAME`` writes a result of one variant; committed beside the
+    full result as ``<stem>.<NAME>.result.json`` or ``<stem>.quick.<NAME>.result.json``
     (e.g. ``datasets/unknowns.quick.contact_hertz.result.json``), it is found here so
-    that the summary says what became of a skipped variant.
+    that the summary says what became of a skipped variant. A full run is preferred to
+    a quick one.
 
     Parameters
     ----------
@@ -62,8 +64,8 @@ def later_runs(path: str | Path, result: dict[str, Any]) -> dict[str, dict[str, 
     Returns
     -------
     dict
-        Variant name -> ``{"file", "code_version", "seeds", "agreement"}`` (the
-        majority agreement per table).
+        Variant name -> ``{"file", "setting", "code_version", "seeds", "agreement"}``
+        (``setting`` is ``"full"`` or ``"quick"``; the majority agreement per table).
 
     Examples
     --------
@@ -76,22 +78,25 @@ def later_runs(path: str | Path, result: dict[str, Any]) -> dict[str, dict[str, 
     for v in result.get("variants", []):
         if v.get("agreement"):
             continue
-        f = p.with_name(f"{stem}.quick.{v['name']}.result.json")
-        if not f.is_file():
-            continue
-        later = json.loads(f.read_text(encoding="utf-8"))
-        ran = [w for w in later.get("variants", []) if w.get("name") == v["name"]
-               and w.get("agreement")]
-        if ran:
-            out[v["name"]] = {"file": str(f), "code_version": later["run"].get("code_version"),
-                              "seeds": later["run"].get("seeds"),
-                              "agreement": {t: a["majority"]
-                                            for t, a in ran[0]["agreement"].items()}}
+        for setting, f in (("full", p.with_name(f"{stem}.{v['name']}.result.json")),
+                           ("quick", p.with_name(f"{stem}.quick.{v['name']}.result.json"))):
+            if not f.is_file():
+                continue
+            later = json.loads(f.read_text(encoding="utf-8"))
+            ran = [w for w in later.get("variants", []) if w.get("name") == v["name"]
+                   and w.get("agreement")]
+            if ran:
+                out[v["name"]] = {"file": str(f), "setting": setting,
+                                  "code_version": later["run"].get("code_version"),
+                                  "seeds": later["run"].get("seeds"),
+                                  "agreement": {t: a["majority"]
+                                                for t, a in ran[0]["agreement"].items()}}
+                break
     return out
 
 
 def skipped_text(result: dict[str, Any], variant: dict[str, Any]) -> str:
-    """What the summary says of a skipped variant: why, and a later quick run if there is one.
+    """What the summary says of a skipped variant: why, and a later run alone if there is one.
 
     Parameters
     ----------
@@ -113,7 +118,8 @@ def skipped_text(result: dict[str, Any], variant: dict[str, Any]) -> str:
     later = result.get("later_runs", {}).get(variant["name"])
     if later:
         ag = later["agreement"]
-        text += (f"; run later alone, quick (seeds {later['seeds']}, "
+        text += (f"; run later alone, {later.get('setting', 'quick')} "
+                 f"(seeds {later['seeds']}, "
                  f"{later['code_version']}, {later['file']}): exact "
                  + " / ".join(str(ag[t]) for t in sorted(ag)) + f" ({sum(ag.values())})")
     return text

@@ -54,3 +54,26 @@ def test_a_skipped_variant_run_later_alone_is_named_in_the_summary(tmp_path):
     line = next(ln for ln in format_result(r).splitlines() if ln.startswith("contact_hertz"))
     assert "run later alone, quick" in line
     assert " / ".join(str(ag[t]) for t in "678") + f" ({sum(ag.values())})" in line
+
+
+def test_a_full_run_alone_is_preferred_to_a_quick_one(tmp_path):
+    """With both <stem>.<name>.result.json (every seed) and the quick one beside the full
+    result, the summary states the full run, and says so."""
+    from gearvib.study.summary import format_result, load_result
+
+    full = json.loads(Path("datasets/unknowns.result.json").read_text())
+    path = tmp_path / "unknowns.result.json"
+    path.write_text(json.dumps(full))
+    quick = json.loads(Path("datasets/unknowns.quick.contact_hertz.result.json").read_text())
+    (tmp_path / "unknowns.quick.contact_hertz.result.json").write_text(json.dumps(quick))
+    alone = json.loads(json.dumps(quick))
+    alone["run"]["seeds"] = [0, 1, 2]
+    (ran,) = alone["variants"]
+    ran["agreement"] = {t: {**a, "majority": 1} for t, a in ran["agreement"].items()}
+    (tmp_path / "unknowns.contact_hertz.result.json").write_text(json.dumps(alone))
+    later = load_result(path)["later_runs"]["contact_hertz"]
+    assert later["setting"] == "full" and later["seeds"] == [0, 1, 2]
+    assert later["agreement"] == {"6": 1, "7": 1, "8": 1}
+    line = next(ln for ln in format_result(load_result(path)).splitlines()
+                if ln.startswith("contact_hertz"))
+    assert "run later alone, full (seeds [0, 1, 2]" in line and "(3)" in line
