@@ -29,7 +29,9 @@ class ParameterError(ValueError):
         self.name = name
         self.value = value
         self.valid = valid
-        msg = f"invalid {name} = {value!r}: {valid}"
+        # no value at all is a missing one: "missing --rpm: ...", not "--rpm = None"
+        msg = (f"missing {name}: {valid}" if value is None
+               else f"invalid {name} = {value!r}: {valid}")
         if hint:
             msg += f" ({hint})"
         super().__init__(msg)
@@ -44,6 +46,19 @@ def _is_number(value: Any) -> bool:
         return not isinstance(value, bool) and isinstance(float(value), float)
     except (TypeError, ValueError):
         return False
+
+
+def format_bound(bound: float) -> str:
+    """``bound`` as short as it can be written and still read back as the same number.
+
+    A message's range must hold the value it prints: ``0.004996`` for a closed
+    bound of 0.0049958 would be refused itself.
+
+    >>> format_bound(0.3), format_bound(1e-4), format_bound(0.0049958333)
+    ('0.3', '0.0001', '0.0049958333')
+    """
+    short = f"{bound:g}"
+    return short if float(short) == float(bound) else repr(float(bound))
 
 
 def check_range(
@@ -64,8 +79,8 @@ def check_range(
     # an unbounded side is open: infinity is not a finite number the value could take
     lo_br = "[" if low_inclusive and low is not None else "("
     hi_br = "]" if high_inclusive and high is not None else ")"
-    lo_s = "-inf" if low is None else f"{low:g}"
-    hi_s = "inf" if high is None else f"{high:g}"
+    lo_s = "-inf" if low is None else format_bound(low)
+    hi_s = "inf" if high is None else format_bound(high)
     u = f" {unit}" if unit else ""
     valid = f"must be a finite number in {lo_br}{lo_s}, {hi_s}{hi_br}{u}"
     if not _is_number(value):

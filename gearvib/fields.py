@@ -60,7 +60,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import MISSING, dataclass
 from typing import Any
 
-from gearvib.errors import check_choice, check_int, check_range
+from gearvib.errors import check_choice, check_int, check_range, format_bound
 
 Bound = float | int | str | None
 
@@ -100,7 +100,7 @@ class Range:
         def fmt(b: Bound, inf: str) -> str:
             if b is None:
                 return inf
-            return b if isinstance(b, str) else f"{b:g}"
+            return b if isinstance(b, str) else format_bound(b)
 
         lo_br = "[" if self.low_inclusive and self.low is not None else "("
         hi_br = "]" if self.high_inclusive and self.high is not None else ")"

@@ -162,6 +162,8 @@ class BenchmarkSettings:
         if not r or not all(math.isfinite(v) and -60 <= v <= 60 for v in r):
             raise ParameterError("--ratios", self.ratios_db,
                                  "must be one or more finite ratios in [-60, 60] dB")
+        if len(set(r)) < len(r):
+            raise ParameterError("--ratios", self.ratios_db, "must name each ratio once")
         object.__setattr__(self, "ratios_db", r)
         opts = self.method_options
         items = opts.items() if isinstance(opts, Mapping) else opts

@@ -73,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
         ),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
+        allow_abbrev=False,
     )
     parser.add_argument("--version", action="version", version=f"gearvib {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="<command>")
@@ -85,9 +86,22 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         mod.register(p)
-        p._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 - see NEGATIVE_NUMBER
+        _strict(p)
         p.set_defaults(_run=mod.run)
     return parser
+
+
+def _strict(parser: argparse.ArgumentParser) -> None:
+    """``parser`` and the action parsers below it: no flag abbreviations, float negatives.
+
+    ``--fil`` is not ``--fill``: a typo is refused, not guessed (``allow_abbrev``).
+    """
+    parser.allow_abbrev = False
+    parser._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 - see NEGATIVE_NUMBER
+    for action in parser._actions:  # noqa: SLF001 - argparse has no public listing
+        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
+            for child in action.choices.values():
+                _strict(child)
 
 
 #: what argparse reads as a negative number (a value), not as a flag: any float
@@ -114,6 +128,36 @@ def in_user_terms(exc: ParameterError, flags: dict[str, str]) -> ParameterError:
     return new
 
 
+def chosen_actions(parser: argparse.ArgumentParser,
+                   args: argparse.Namespace) -> list[argparse.Action]:
+    """The actions of the (sub-)parsers ``args`` went through, sub-commands followed."""
+    out: list[argparse.Action] = []
+    for action in parser._actions:  # noqa: SLF001 - argparse has no public listing
+        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
+            chosen = getattr(args, action.dest, None)
+            if chosen in action.choices:
+                out += chosen_actions(action.choices[chosen], args)
+        elif not isinstance(action, argparse._HelpAction | argparse._VersionAction):  # noqa: SLF001
+            out.append(action)
+    return out
+
+
+def refuse_empty(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """ParameterError for any flag or argument given as an empty (or blank) string.
+
+    No flag of gearvib means anything by ``""``: a path of ``""`` would be the
+    current folder (``--out ""`` once started a study there), a name of ``""``
+    none. Checked before any command runs.
+    """
+    for action in chosen_actions(parser, args):
+        value = getattr(args, action.dest, None)
+        for v in value if isinstance(value, list | tuple) else [value]:
+            if isinstance(v, str) and not v.strip():
+                name = (max(action.option_strings, key=len) if action.option_strings
+                        else str(action.metavar or action.dest))
+                raise ParameterError(name, v, "must not be empty")
+
+
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
     return f"gearvib: warning: {message}\n"
 
@@ -131,6 +175,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     flags = getattr(sys.modules.get(args._run.__module__), "FLAGS", {})
     previous = _exit_on_sigterm()
     try:
+        refuse_empty(parser, args)
         return int(args._run(args) or 0)
     except ParameterError as exc:
         print(f"gearvib {args.command}: error: {in_user_terms(exc, flags)}", file=sys.stderr)

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import re
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from gearvib.errors import ParameterError
@@ -108,6 +109,28 @@ def add_reading_flags(p: argparse.ArgumentParser) -> None:
 def reading_options(args: argparse.Namespace) -> dict[str, Any]:
     """The keywords of :func:`gearvib.io.load_signals` from :func:`add_reading_flags`'s flags."""
     return {k: getattr(args, k, None) for k in ("fs", "scale", "unit", "decimal", "variable")}
+
+
+def check_band_flag(band: Sequence[float] | None, flag: str = "--band") -> None:
+    """Refuse a ``--band LOW HIGH`` that no record could take, before any file is read.
+
+    The record's Nyquist frequency is checked later, when its rate is known.
+
+    Examples
+    --------
+    >>> check_band_flag([500.0, 1500.0])
+    >>> check_band_flag([1500.0, 500.0])
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid --band = [1500.0, 500.0]: must be LOW HIGH [Hz] with
+    0 <= LOW < HIGH (and HIGH <= the record's Nyquist frequency)
+    """
+    if band is None:
+        return
+    lo, hi = band
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
+        raise ParameterError(flag, list(band), "must be LOW HIGH [Hz] with 0 <= LOW < HIGH "
+                                               "(and HIGH <= the record's Nyquist frequency)")
 
 
 def band_error(exc: Any, args: argparse.Namespace, *, fs: float,
@@ -202,10 +225,15 @@ def parse_methods(value: str | None, *, allow_none: bool = False) -> tuple[str, 
         return None
     if allow_none and value.strip().lower() == "none":
         return ()
-    names = tuple(m.strip() for m in value.split(",") if m.strip())
-    if not names:
+    names = tuple(m.strip() for m in value.split(","))
+    if not any(names):
         raise ParameterError("--methods", value, "must name at least one method"
                              + (" (or none)" if allow_none else ""))
+    if not all(names):
+        raise ParameterError("--methods", value, "must be names separated by single commas "
+                                                 "(an empty name between two)")
+    if len(set(names)) < len(names):
+        raise ParameterError("--methods", value, "must name each method once")
     for m in names:
         try:
             resolve_method(m)

@@ -107,19 +107,23 @@ def options_text(method: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: ``--list-options`` given without a METHOD (an empty string is a bad METHOD, not this)
+_EVERY = object()
+
+
 class ListOptions(argparse.Action):
     """``--list-options [METHOD]``: print the method's (or every method's) settings, exit 0."""
 
     def __call__(self, parser, namespace, values, option_string=None):  # noqa: D102
         from gearvib.signals.diagnosis import method_names, resolve_method
 
-        if values:
+        if values is not _EVERY:
             try:
                 resolve_method(values)
             except ParameterError as exc:
                 parser.exit(2, f"gearvib diagnose: error: invalid --list-options = "
                                f"{values!r}: {exc.valid}\n")
-        for m in [values] if values else method_names():
+        for m in [values] if values is not _EVERY else method_names():
             print(options_text(m))
         parser.exit(0)
 
@@ -144,7 +148,7 @@ def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--band", type=float, nargs=2, default=None, metavar=("LOW", "HIGH"),
                    help="fixed demodulation band [Hz] for --method envelope (default: full band)")
     common.add_option(p, "--method")
-    p.add_argument("--list-options", nargs="?", const="", default=None, metavar="METHOD",
+    p.add_argument("--list-options", nargs="?", const=_EVERY, default=None, metavar="METHOD",
                    action=ListOptions,
                    help="print the settings of METHOD (default: of every method) with units, "
                         "ranges and defaults, and exit")
@@ -163,7 +167,13 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.errors import check_int, check_range
     from gearvib.gearing import GearTrain
     from gearvib.io import check_output_path, load_signals
-    from gearvib.signals.diagnosis import diagnose, gear_orders, method_settings, resolve_method
+    from gearvib.signals.diagnosis import (
+        DiagnosisSettings,
+        diagnose,
+        gear_orders,
+        method_settings,
+        resolve_method,
+    )
 
     orders = parse_orders(args.orders)
     if args.teeth_mate is not None and args.teeth is None:
@@ -187,6 +197,8 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("--rpm", None, "is required: the speed of the shaft the orders "
                                             "refer to [rpm]")
     rpm = check_range("--rpm", args.rpm, 0.0, 1e6, low_inclusive=False, unit="rpm")
+    DiagnosisSettings(speed_tolerance=args.speed_tolerance, false_alarm=args.false_alarm)
+    common.check_band_flag(args.band)
     resolve_method(args.method)
     options = common.parse_options(args.option)
     if args.band is not None:

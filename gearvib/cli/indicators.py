@@ -184,6 +184,7 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.model.mesh import mesh_frequency
     from gearvib.signals import indicators
 
+    common.check_band_flag(args.band)
     if args.out:
         out = check_output_path(args.out, flag="--out", suffixes=(".json",),
                                 inputs=[("FILE", args.file), ("--config", args.config)])

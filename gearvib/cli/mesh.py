@@ -26,7 +26,7 @@ cracked tooth's engagement lasts.
 
 #: names the layers below give parameters -> this command's flags (gearvib.cli.main)
 FLAGS = {"crack": "--crack", "crack-depth": "--crack-depth", "crack_depth": "--crack-depth",
-         **common.GEOMETRY_FLAGS, "model": "--model"}
+         **common.GEOMETRY_FLAGS, "model": "--model", "points": "--points"}
 
 
 def register(p: argparse.ArgumentParser) -> None:
@@ -53,8 +53,6 @@ def mesh_report(params, crack: float = 0.0, crack_depth: float | None = None,
     from gearvib.model.simulate import mesh_stiffness_series, resolve_crack
 
     check_range("crack", crack, 0.0, 1.0, high_inclusive=False)
-    if crack_depth is not None:
-        check_range("crack-depth", crack_depth, unit="m")  # the range: resolve_crack
     delta, depth = resolve_crack(params, crack, crack_depth)
     check_waveforms(params, crack=delta > 0.0)
     model = assemble(params)

@@ -43,12 +43,12 @@ def register(p: argparse.ArgumentParser) -> None:
     common.add_methods(p)
     p.add_argument("--channel", default="node4_y",
                    help="channel judged, and whose mill component is mixed in (default: node4_y)")
-    p.add_argument("--mill-records", type=int, default=3, metavar="N",
+    p.add_argument("--mill-records", type=int, default=None, metavar="N",
                    help="mill records mixed into the CWRU records (default: 3)")
-    p.add_argument("--segments", type=int, default=2, metavar="N",
+    p.add_argument("--segments", type=int, default=None, metavar="N",
                    help="segments of each CWRU record, each as long as a mill record "
                         "(default: 2)")
-    p.add_argument("--ratios", default="10,5,0,-5,-10,-15,-20", metavar="DB[,DB...]",
+    p.add_argument("--ratios", default=None, metavar="DB[,DB...]",
                    help="signal-to-impulse ratios [dB] (default: 10,5,0,-5,-10,-15,-20)")
     p.add_argument("--false-alarm", type=float, default=0.01, metavar="P",
                    help="false-alarm level of the diagnosis (default: 0.01)")
@@ -56,7 +56,7 @@ def register(p: argparse.ArgumentParser) -> None:
                    help="processes, one method each at a time (default: 1)")
     p.add_argument("--light", action="store_true",
                    help="the profile of make run: 2 mill records, 1 segment, ratios "
-                        "10,0,-10,-20 dB (overrides those three flags)")
+                        "10,0,-10,-20 dB (instead of those three flags)")
     common.add_option(p, "every method of --methods (each must have it)")
     p.add_argument("--plot", default=None, metavar="PNG", help="also draw the figure (.png)")
     common.add_out(p, None, "also write the result: .json (every row) or .md (the tables)")
@@ -66,6 +66,7 @@ def register(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from gearvib.errors import check_int
     from gearvib.io import atomic_path, check_output_path, provenance
     from gearvib.method_benchmark import BenchmarkSettings, check_method_options, run_benchmark
     from gearvib.signals.diagnosis import method_names
@@ -79,19 +80,28 @@ def run(args: argparse.Namespace) -> int:
                                  inputs=[("DATASET", args.dataset)])
     chosen = common.parse_methods(args.methods)
     methods = list(method_names()) if chosen is None else list(chosen)
-    try:
-        ratios = tuple(float(v) for v in args.ratios.split(","))
-    except ValueError:
-        raise ParameterError("--ratios", args.ratios, "must be numbers [dB] separated by "
-                                                      "commas, e.g. 10,0,-10,-20") from None
+    profile = {}  # what --light sets, given as flags instead
+    if args.ratios is not None:
+        try:
+            profile["ratios_db"] = tuple(float(v) for v in args.ratios.split(","))
+        except ValueError:
+            raise ParameterError("--ratios", args.ratios, "must be numbers [dB] separated by "
+                                                          "commas, e.g. 10,0,-10,-20") from None
+    for key, value in (("n_mill", args.mill_records), ("n_segments", args.segments)):
+        if value is not None:
+            profile[key] = value
+    if args.light and profile:
+        given = {"ratios_db": "--ratios", "n_mill": "--mill-records",
+                 "n_segments": "--segments"}
+        raise ParameterError("--light", True, "sets --mill-records, --segments and --ratios "
+                             "itself: give --light or " + ", ".join(given[k] for k in profile))
+    if args.no_cwru and args.cwru:
+        raise ParameterError("--no-cwru", True, "contradicts --cwru: give one of them")
+    check_int("--workers", args.workers, 1, 64)
     options = common.parse_options(args.option)
-    if args.light:
-        s = BenchmarkSettings.light(channel=args.channel, false_alarm=args.false_alarm,
-                                    method_options=options)
-    else:
-        s = BenchmarkSettings(channel=args.channel, false_alarm=args.false_alarm,
-                              n_mill=args.mill_records, n_segments=args.segments,
-                              ratios_db=ratios, method_options=options)
+    make = BenchmarkSettings.light if args.light else BenchmarkSettings
+    s = make(channel=args.channel, false_alarm=args.false_alarm, method_options=options,
+             **profile)
     try:  # every --option is a setting of every method, before any work
         check_method_options(methods, options)
     except ParameterError as exc:
@@ -104,8 +114,6 @@ def run(args: argparse.Namespace) -> int:
     ds = open_ds(args.dataset)
     common.info(f"{args.dataset}: {len(ds.complete())} complete cases; methods "
                 + ", ".join(methods), quiet=args.json)
-    if args.no_cwru and args.cwru:
-        raise ParameterError("--no-cwru", True, "contradicts --cwru: give one of them")
     res = run_benchmark(ds, cwru_dir=False if args.no_cwru else args.cwru, methods=methods,
                         settings=s, workers=args.workers)
     if res.settings["cwru"] is None and not args.no_cwru:

@@ -112,6 +112,7 @@ def run(args: argparse.Namespace) -> int:
     out = check_output_path(out, flag="--out", suffixes=(".png",),
                             inputs=[("FILE", args.file), ("--config", args.config)])
     _refuse_unused(args)
+    common.check_band_flag(args.band)
     if args.fmax is not None:
         check_range("--fmax", args.fmax, 0.0, None, low_inclusive=False, unit="Hz")
     if args.nperseg is not None:

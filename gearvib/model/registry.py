@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gearvib.errors import ParameterError
+from gearvib.errors import ParameterError, format_bound
 
 if TYPE_CHECKING:  # pragma: no cover
     from gearvib.model.assembly import GearboxModel
@@ -296,7 +296,8 @@ def severity_from_crack_depth(params: GearboxParams, depth: float,
     q_max = max_crack_depth(pair, angle, cracked)
     if not (np.isfinite(depth) and 0.0 <= depth <= q_max):
         raise ParameterError("crack_depth", depth,
-                             f"must be a finite number in [0, {q_max:.4g}] m (deepest crack "
+                             f"must be a finite number in [0, {format_bound(q_max)}] m "
+                             f"(deepest crack "
                              f"leaving a 10 % ligament at {math.degrees(angle):g} deg)")
     return stiffness_drop(pair, float(depth), angle, cracked, relief(params, load))
 

@@ -97,7 +97,8 @@ def test_bad_input_exits_2_naming_the_flag(capsys, noise_file, extra, flag):
         assert rc == 0
         return
     assert rc == 2 and out == ""
-    assert f"invalid {flag}" in err and "Traceback" not in err
+    named = f"missing {flag}:" if extra == [] else f"invalid {flag} ="
+    assert named in err and "Traceback" not in err
 
 
 # ------------------------------------------------- a method's own settings: --option KEY=VALUE

@@ -1,0 +1,151 @@
+"""Flags as typed: no guessed abbreviations, no empty values, bounds a user can type back.
+
+Each case is a bad input found by running every command by hand; each must
+exit 2 naming the flag before any work (no file read, nothing written).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+
+import numpy as np
+import pytest
+
+from gearvib.cli import main
+from gearvib.io import SignalSet
+
+FS = 12000.0
+
+
+@pytest.fixture
+def sig(tmp_path):
+    t = np.arange(int(0.5 * FS)) / FS
+    f = tmp_path / "sig.npz"
+    rng = np.random.default_rng(0)
+    SignalSet(t, FS, {"node4_y": rng.standard_normal(t.size)}, {}).save(f)
+    return f
+
+
+def _run(capsys, *argv) -> tuple[int, str, str]:
+    try:
+        rc = main([*map(str, argv)])
+    except SystemExit as exc:  # argparse's own refusals (and --help / --list-options)
+        rc = exc.code
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.err
+    return rc, cap.out, cap.err
+
+
+@pytest.mark.parametrize("argv, typo", [
+    (["mesh", "--poi", "64"], "--poi"),                      # --points
+    (["mill", "--fil", "0.3"], "--fil"),                     # --fill
+    (["dataset", "generate", "--design", "paper", "--out", "OUT", "--work", "2"],
+     "--work"),                                              # --workers
+])
+def test_an_abbreviated_flag_is_refused_not_guessed(capsys, tmp_path, argv, typo):
+    argv = [str(tmp_path / "d") if a == "OUT" else a for a in argv]
+    rc, _, err = _run(capsys, *argv)
+    assert rc == 2 and typo in err and "unrecognized arguments" in err, err
+    assert not (tmp_path / "d").exists()
+
+
+@pytest.mark.parametrize("argv, flag", [
+    (["study", "datasets/unknowns.toml", "--out", ""], "--out"),
+    (["simulate", "--duration", "0.1", "--mill-forces", "", "--out", "OUT"], "--mill-forces"),
+    (["indicators", "SIG", "--rpm", "500", "--teeth", "66", "--out", ""], "--out"),
+    (["plot", "SIG", "--kind", "time", "--out", " "], "--out"),
+    (["diagnose", "--list-options", ""], "--list-options"),
+])
+def test_an_empty_value_is_refused_before_any_work(capsys, tmp_path, sig, monkeypatch,
+                                                   argv, flag):
+    repo = os.getcwd()
+    argv = [os.path.join(repo, a) if a.endswith(".toml") else a for a in argv]
+    argv = [str(sig) if a == "SIG" else str(tmp_path / "o.npz") if a == "OUT" else a
+            for a in argv]
+    work = tmp_path / "cwd"
+    work.mkdir()
+    monkeypatch.chdir(work)  # an empty path would be this folder
+    rc, out, err = _run(capsys, *argv)
+    refusal = "must be one of" if flag == "--list-options" else "must not be empty"
+    assert rc == 2 and f"invalid {flag} = " in err and refusal in err, err
+    assert list(work.iterdir()) == [] and not (tmp_path / "o.npz").exists()
+
+
+def test_list_options_without_a_method_lists_every_method(capsys):
+    from gearvib.signals.diagnosis import method_names
+
+    rc, out, _ = _run(capsys, "diagnose", "--list-options")
+    assert rc == 0
+    assert all(m in out for m in method_names()) and len(method_names()) > 3
+
+
+@pytest.mark.parametrize("extra, flag", [
+    (["--false-alarm", "0.7"], "--false-alarm"),        # (0, 0.5)
+    (["--speed-tolerance", "-0.1"], "--speed-tolerance"),  # [0, 0.1]
+    (["--band", "900", "10"], "--band"),                # LOW < HIGH
+    (["--band", "-5", "10"], "--band"),                 # 0 <= LOW
+])
+def test_diagnose_settings_are_checked_before_the_file_is_read(capsys, tmp_path, extra, flag):
+    missing = tmp_path / "not-read.npz"  # were it read first, the error would name FILE
+    rc, _, err = _run(capsys, "diagnose", missing, "--rpm", 1797, "--orders", "bpfi=5.4",
+                      *extra)
+    assert rc == 2 and f"invalid {flag} = " in err, err
+
+
+@pytest.mark.parametrize("command", ["indicators", "plot"])
+def test_a_reversed_band_is_refused_before_the_file_is_read(capsys, tmp_path, command):
+    missing = tmp_path / "not-read.npz"
+    argv = [command, missing, "--rpm", "500", "--teeth", "66", "--band", "2000", "1000"]
+    if command == "plot":
+        argv += ["--kind", "envelope-stft", "--out", tmp_path / "p.png"]
+    rc, _, err = _run(capsys, *argv)
+    assert rc == 2 and "invalid --band = " in err, err
+
+
+def test_a_missing_value_is_called_missing(capsys, tmp_path, sig):
+    rc, _, err = _run(capsys, "diagnose", sig, "--orders", "bpfi=5.4")
+    assert rc == 2 and "missing --rpm:" in err and "None" not in err, err
+
+
+def test_the_crack_depth_bound_printed_is_a_depth_accepted(capsys):
+    """The closed upper bound the message prints, typed back, is inside the range."""
+    rc, _, err = _run(capsys, "mesh", "--crack-depth", "nan", "--points", "16")
+    assert rc == 2 and "invalid --crack-depth = nan" in err and "(-inf, inf)" not in err, err
+    bound = re.search(r"in \[0, ([0-9.e+-]+)\] m", err).group(1)
+    rc, _, err = _run(capsys, "mesh", "--crack-depth", bound, "--points", "16", "--json")
+    assert rc == 0, err
+    rc, _, err = _run(capsys, "mesh", "--crack-depth", float(bound) * (1 + 1e-9),
+                      "--points", "16")
+    assert rc == 2 and "invalid --crack-depth" in err, err
+
+
+def test_format_bound_reads_back_as_the_same_number():
+    from gearvib.errors import format_bound
+
+    for x in (0.3, 1e-4, 0.0049955270633, 2.0 / 3.0, 1e300, -7.25):
+        assert float(format_bound(x)) == x
+    assert format_bound(0.3) == "0.3"  # short where short is exact
+
+
+def test_mesh_points_is_named_as_typed(capsys):
+    rc, _, err = _run(capsys, "mesh", "--points", "0")
+    assert rc == 2 and "invalid --points = 0" in err, err
+
+
+@pytest.mark.parametrize("extra, flag, words", [
+    (["--light", "--ratios", "10,0"], "--light", "--ratios"),
+    (["--light", "--segments", "1"], "--light", "--segments"),
+    (["--methods", "kurtogram,kurtogram"], "--methods", "once"),
+    (["--methods", "kurtogram,"], "--methods", "empty"),
+    (["--ratios", "10,10"], "--ratios", "once"),
+    (["--no-cwru", "--cwru", "CWRU"], "--no-cwru", "--cwru"),
+    (["--workers", "0"], "--workers", "[1, 64]"),
+])
+def test_methods_flags_are_checked_before_the_dataset_is_opened(capsys, tmp_path, extra,
+                                                                 flag, words):
+    # the dataset does not exist: a refusal naming it would mean the flags came second
+    missing = tmp_path / "no-dataset"
+    rc, _, err = _run(capsys, "methods", missing, *extra)
+    assert rc == 2 and flag in err and words in err, err
+    assert "no-dataset" not in err
