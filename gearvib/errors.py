@@ -109,6 +109,23 @@ def check_int(name: str, value: Any, low: int | None = None, high: int | None = 
     return v
 
 
+MAX_WORKERS = 256
+"""The most worker processes (or threads) any command takes: one bound for every caller."""
+
+
+def check_workers(value: Any, name: str = "--workers") -> int:
+    """Return ``value`` as a worker count in ``[1, MAX_WORKERS]``, else raise naming ``name``.
+
+    >>> check_workers(2)
+    2
+    >>> check_workers(0)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid --workers = 0: must be an integer in [1, 256]
+    """
+    return check_int(name, value, 1, MAX_WORKERS)
+
+
 def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise naming them all."""
     choices = list(choices)

@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from gearvib.errors import ParameterError, check_int
+from gearvib.errors import ParameterError, check_workers
 from gearvib.fields import documented, param, validate
 
 __all__ = ["CWRU_RECORDS", "BenchmarkResult", "BenchmarkSettings", "SKF6205_ORDERS",
@@ -819,7 +819,7 @@ def run_benchmark(dataset: Any, *, cwru_dir: str | os.PathLike[str] | bool | Non
                                  "records " + ", ".join(f"{n}.mat" for n in missing))
         if missing:
             cw = None
-    workers = check_int("--workers", workers, 1, 64)
+    workers = check_workers(workers)
     if workers > 1 and len(methods) > 1:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor

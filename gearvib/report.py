@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from gearvib.errors import ParameterError, check_choice, check_int
+from gearvib.errors import ParameterError, check_choice, check_workers
 from gearvib.io import CHANNEL_RE, atomic_path, code_version, plain
 
 #: colours of the labels in the table figure
@@ -78,7 +78,7 @@ class ReportSettings:
             from gearvib.mill.engines import engine_names
 
             check_choice("engine", self.engine, engine_names())
-        check_int("workers", self.workers, 1, 256)
+        check_workers(self.workers, "workers")
         if not CHANNEL_RE.match(self.channel):
             raise ParameterError("channel", self.channel, "must be a name like node4_y")
         if self.methods is not None:

@@ -13,11 +13,12 @@ turned into exit status 2 by :func:`gearvib.cli.main`) before any work.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import re
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 from gearvib.errors import ParameterError
@@ -320,6 +321,28 @@ def apply_gear_geometry(params: Any, args: argparse.Namespace) -> Any:
     return dataclasses.replace(params,
                                mesh=dataclasses.replace(params.mesh, **mesh),
                                defects=dataclasses.replace(params.defects, **defects))
+
+
+@contextlib.contextmanager
+def mesh_model_blamed(args: argparse.Namespace, flag: str) -> Iterator[None]:
+    """Name the input a crack-model refusal comes from: a flag as typed, or the config key.
+
+    The geometric crack needs the potential-energy mesh: ``--model square``
+    with the config's crack model is that flag's mistake (``flag``), and the
+    message says which ``--crack-model`` to add.
+    """
+    try:
+        yield
+    except ParameterError as exc:
+        if exc.name != "crack-model":
+            raise
+        if getattr(args, "crack_model", None) is not None:  # the flag as typed
+            raise ParameterError("--crack-model", exc.value, exc.valid) from None
+        if getattr(args, "mesh_model", None) is not None:
+            raise ParameterError(flag, args.mesh_model, "cannot carry the configured crack "
+                                 f"model {exc.value!r}, which needs the 'potential_energy' "
+                                 "mesh: add --crack-model pulse or fourier") from None
+        raise ParameterError("gearbox.defects.crack_model", exc.value, exc.valid) from None
 
 
 # ----------------------------------------------------------- a method's settings: --option

@@ -94,15 +94,14 @@ def run(args: argparse.Namespace) -> int:
 
 def _generate(args: argparse.Namespace) -> int:
     from gearvib.dataset import generate, load_design
-    from gearvib.errors import ParameterError
+    from gearvib.errors import ParameterError, check_workers
 
     if args.workers is not None and args.scheduler:
         raise ParameterError("workers", args.workers,
                              "applies to the local cluster only; with --scheduler the "
                              "scheduler's workers run the cases")
     workers = 1 if args.workers is None else args.workers
-    if not 1 <= workers <= 256:
-        raise ParameterError("workers", workers, "must be an integer in [1, 256]")
+    check_workers(workers, "workers")
     from gearvib.classify.records import check_record_lengths
 
     show = not (args.no_progress or args.json)

@@ -99,7 +99,8 @@ def run(args: argparse.Namespace) -> int:
                           inputs=[("--config", args.config)])
     params = common.apply_gear_geometry(section_from_config("gearbox", load_config(args.config)),
                                         args)
-    rep = mesh_report(params, args.crack, args.crack_depth, args.points)
+    with common.mesh_model_blamed(args, "--model"):
+        rep = mesh_report(params, args.crack, args.crack_depth, args.points)
     s = rep["summary"]
     if args.plot is not None:
         _plot(rep, Path(args.plot))

@@ -66,7 +66,7 @@ def register(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from gearvib.errors import check_int
+    from gearvib.errors import check_workers
     from gearvib.io import atomic_path, check_output_path, provenance
     from gearvib.method_benchmark import BenchmarkSettings, check_method_options, run_benchmark
     from gearvib.signals.diagnosis import method_names
@@ -97,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
                              "itself: give --light or " + ", ".join(given[k] for k in profile))
     if args.no_cwru and args.cwru:
         raise ParameterError("--no-cwru", True, "contradicts --cwru: give one of them")
-    check_int("--workers", args.workers, 1, 64)
+    check_workers(args.workers)
     options = common.parse_options(args.option)
     make = BenchmarkSettings.light if args.light else BenchmarkSettings
     s = make(channel=args.channel, false_alarm=args.false_alarm, method_options=options,

@@ -36,7 +36,7 @@ and the figures):
 def register(p: argparse.ArgumentParser) -> None:
     p.add_argument("--design", default="datasets/paper.toml", metavar="FILE",
                    help="the paper's design (default: datasets/paper.toml)")
-    p.add_argument("--train-design", default="datasets/wide.toml", metavar="FILE",
+    p.add_argument("--train-design", default=None, metavar="FILE",
                    help="design the blind classifier is trained on (default: datasets/wide.toml)")
     p.add_argument("--no-train", action="store_true",
                    help="no training design: cross-validate the classifiers on the paper design")
@@ -55,7 +55,7 @@ def register(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gearvib.errors import ParameterError
+    from gearvib.errors import ParameterError, check_workers
     from gearvib.io import check_output_path
     from gearvib.report import ReportSettings, format_tables, run_report
 
@@ -63,10 +63,12 @@ def run(args: argparse.Namespace) -> int:
     out = check_output_path(args.out, flag="--out", directory=True,
                             inputs=[("--design", args.design),
                                     ("--train-design", args.train_design)])
-    if args.workers < 1 or args.workers > 256:
-        raise ParameterError("--workers", args.workers, "must be an integer in [1, 256]")
-    settings = ReportSettings(design=args.design,
-                              train_design=None if args.no_train else args.train_design,
+    check_workers(args.workers)
+    if args.no_train and args.train_design is not None:
+        raise ParameterError("--no-train", True, "contradicts --train-design "
+                             f"{args.train_design}: give one of them")
+    train = None if args.no_train else (args.train_design or "datasets/wide.toml")
+    settings = ReportSettings(design=args.design, train_design=train,
                               quick=not args.full, engine=args.engine, workers=args.workers,
                               channel=args.channel,
                               methods=common.parse_methods(args.methods, allow_none=True))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import sys
 
 from gearvib.cli import common
@@ -77,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.config import load_config, section_from_config
     from gearvib.io import SIGNAL_SUFFIXES, check_output_path, load_mill_forces
     from gearvib.model.assembly import assemble
+    from gearvib.model.run import GearboxRun
     from gearvib.model.simulate import run_size, simulate
 
     out = check_output_path(args.out, flag="--out", suffixes=SIGNAL_SUFFIXES,
@@ -103,19 +103,23 @@ def run(args: argparse.Namespace) -> int:
         if not channels:
             raise ParameterError("--channels", args.channels, "must name at least one channel, "
                                  "e.g. node4_y,node5_y (leave the flag out for all)")
+        if len(set(channels)) < len(channels):
+            raise ParameterError("--channels", args.channels, "must name each channel once")
         for c in channels:
             if c not in labels:
                 raise ParameterError("--channels", c, "must be one of " + ", ".join(labels))
+    # every run setting checked (size limits aside) before the estimate is printed
+    run_ = GearboxRun(rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
+                      eccentricity=args.eccentricity, noise_std=args.noise,
+                      seed=args.seed).check(params, force=True)
     mill = load_mill_forces(args.mill_forces, flag="--mill-forces") if args.mill_forces else None
-    if all(math.isfinite(v) and v > 0 for v in (args.duration, args.fs)):
-        size = run_size(params, args.duration, args.fs)
-        common.info(f"gearbox: {size['samples']:.3g} samples, {size['steps']:.3g} solver steps, "
-                    f"~{size['memory_bytes'] / 2**20:.3g} MiB", quiet=args.json)
+    size = run_size(params, run_.duration, run_.fs)
+    common.info(f"gearbox: {size['samples']:.3g} samples, {size['steps']:.3g} solver steps, "
+                f"~{size['memory_bytes'] / 2**20:.3g} MiB", quiet=args.json)
 
-    resp = simulate(params, rpm=args.rpm, duration=args.duration, fs=args.fs, crack=args.crack,
-                    eccentricity=args.eccentricity, mill_forces=mill, noise_std=args.noise,
-                    seed=args.seed, progress=sys.stderr.isatty(), crack_depth=args.crack_depth,
-                    force=args.force)
+    with common.mesh_model_blamed(args, "--mesh-model"):
+        resp = simulate(params, run_, mill_forces=mill, progress=sys.stderr.isatty(),
+                        crack_depth=args.crack_depth, force=args.force)
     resp.meta["parameters"]["run"]["mill_forces_file"] = args.mill_forces
     path = resp.save(out, channels)
     info = resp.info

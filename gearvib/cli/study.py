@@ -69,16 +69,14 @@ def _compare(result: dict[str, Any], committed: Path) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gearvib.errors import ParameterError
+    from gearvib.errors import check_workers
     from gearvib.io import atomic_path
     from gearvib.study import load_study, run_study
+    from gearvib.study.run import check_study_folder
     from gearvib.study.summary import format_result
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ParameterError("--out", str(out), "must be a folder (it is a file)")
-    if not isinstance(args.workers, int) or not 1 <= args.workers <= 256:
-        raise ParameterError("--workers", args.workers, "must be an integer in [1, 256]")
+    out = check_study_folder(args.out)  # before the design is read: nothing overwritten
+    check_workers(args.workers)
     design = Path(args.design)
     study = load_study(design, quick=args.quick, only=args.variant)  # every check, no work
     quiet = args.json

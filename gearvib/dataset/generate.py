@@ -36,7 +36,7 @@ import numpy as np
 from gearvib.chain import StageCache, components_stage, indicators_stage, mill_stage
 from gearvib.dataset import store
 from gearvib.dataset.design import Case, Design
-from gearvib.errors import EngineError, ParameterError
+from gearvib.errors import EngineError, ParameterError, check_workers
 from gearvib.io import atomic_path, code_version, plain
 from gearvib.mill.engines import NO_MILL
 from gearvib.progress import Progress, fraction_progress
@@ -260,8 +260,7 @@ def generate(design: Design, out: str | Path, *, scheduler: str | None = None,
         them: shared with another case or read from the cache), ``wall_s``,
         ``failures`` (case_id -> reason).
     """
-    if not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 256:
-        raise ParameterError("workers", workers, "must be an integer in [1, 256]")
+    workers = check_workers(workers, "workers")
     root = Path(out)
     t0 = time.perf_counter()
     _check_folder(root, design)  # read-only: nothing is created yet

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from gearvib.errors import ParameterError
+from gearvib.errors import ParameterError, check_workers
 from gearvib.study import metrics
 from gearvib.study.design import StudyDesign, Variant
 
@@ -293,6 +293,42 @@ def evaluate_variant(ds: Any, v: Variant) -> dict[str, Any]:
     }
 
 
+STUDY_ENTRIES = ("cache", "datasets", "study.json")
+"""What a study folder holds: the shared DEM cache, one dataset per variant, the result."""
+
+
+def check_study_folder(root: str | Path) -> Path:
+    """Refuse ``--out`` unless it is new, empty or a study folder (nothing else overwritten).
+
+    A study folder holds only :data:`STUDY_ENTRIES`, a ``.lock`` and the hidden
+    temporaries of an interrupted write (``.study.json.*``); a study resumes there.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> check_study_folder(d) == d
+    True
+    >>> _ = (d / "notes.txt").write_text("mine")
+    >>> check_study_folder(d)
+    Traceback (most recent call last):
+    ...
+    gearvib.errors.ParameterError: invalid --out = '...': ... (it holds notes.txt)
+    """
+    root = Path(root)
+    if root.exists() and not root.is_dir():
+        raise ParameterError("--out", str(root), "must be a folder (it is a file)")
+    if root.is_dir():
+        other = sorted(p.name for p in root.iterdir()
+                       if p.name not in STUDY_ENTRIES and p.name != ".lock"
+                       and not p.name.startswith(".study.json."))
+        if other:
+            raise ParameterError("--out", str(root), "must be a new or empty folder, or a "
+                                 "study folder (it holds " + ", ".join(other[:3])
+                                 + (", ..." if len(other) > 3 else "") + ")")
+    return root
+
+
 def run_study(study: StudyDesign, out: str | Path, *, workers: int = 1,
               progress: bool = False, log: Callable[[str], None] = lambda m: None
               ) -> dict[str, Any]:
@@ -326,9 +362,9 @@ def run_study(study: StudyDesign, out: str | Path, *, workers: int = 1,
     from gearvib.dataset import open as open_ds
     from gearvib.io import code_version
 
-    if not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 256:
-        raise ParameterError("--workers", workers, "must be an integer in [1, 256]")
+    workers = check_workers(workers)
     root = Path(out)
+    check_study_folder(root)  # read-only: nothing is created yet
     root.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     runnable = [v for v in study.variants if not v.unavailable]

@@ -140,7 +140,7 @@ def test_mesh_points_is_named_as_typed(capsys):
     (["--methods", "kurtogram,"], "--methods", "empty"),
     (["--ratios", "10,10"], "--ratios", "once"),
     (["--no-cwru", "--cwru", "CWRU"], "--no-cwru", "--cwru"),
-    (["--workers", "0"], "--workers", "[1, 64]"),
+    (["--workers", "0"], "--workers", "[1, 256]"),
 ])
 def test_methods_flags_are_checked_before_the_dataset_is_opened(capsys, tmp_path, extra,
                                                                  flag, words):
@@ -149,3 +149,66 @@ def test_methods_flags_are_checked_before_the_dataset_is_opened(capsys, tmp_path
     rc, _, err = _run(capsys, "methods", missing, *extra)
     assert rc == 2 and flag in err and words in err, err
     assert "no-dataset" not in err
+
+
+def test_study_never_writes_into_a_folder_holding_something_else(capsys, tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("a user's file")
+    rc, _, err = _run(capsys, "study", "datasets/unknowns.toml", "--out", out, "--quick")
+    assert rc == 2 and "--out" in err and "notes.txt" in err, err
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]  # nothing created
+
+
+def test_a_study_folder_is_accepted_for_resuming(tmp_path):
+    from gearvib.study.run import STUDY_ENTRIES, check_study_folder
+    for name in STUDY_ENTRIES[:2]:
+        (tmp_path / name).mkdir()
+    (tmp_path / "study.json").write_text("{}")
+    (tmp_path / ".lock").write_text("")
+    assert check_study_folder(tmp_path) == tmp_path
+
+
+@pytest.mark.parametrize("command", ["study", "methods", "report", "dataset"])
+def test_every_command_bounds_workers_the_same(capsys, tmp_path, command):
+    argv = {"study": ["study", "datasets/unknowns.toml", "--out", tmp_path / "s"],
+            "methods": ["methods", tmp_path / "none"],
+            "report": ["report", "--out", tmp_path / "r"],
+            "dataset": ["dataset", "generate", "--design", "paper", "--out", tmp_path / "d"]}
+    rc, _, err = _run(capsys, *argv[command], "--workers", "257")
+    assert rc == 2 and "--workers" in err and "[1, 256]" in err, err
+
+
+@pytest.mark.parametrize("extra, flag", [
+    (["--rpm", "-5"], "--rpm"),
+    (["--crack", "1.5"], "--crack"),
+    (["--fs", "100"], "--fs"),            # below 2 x 3 mesh harmonics x Gmf
+    (["--channels", "node4_y,node4_y"], "--channels"),
+])
+def test_simulate_checks_the_run_before_printing_its_size(capsys, tmp_path, extra, flag):
+    out = tmp_path / "s.npz"
+    rc, _, err = _run(capsys, "simulate", "--duration", "0.1", "--out", out, *extra)
+    assert rc == 2 and flag in err, err
+    assert "solver steps" not in err and not out.exists()
+
+
+def test_report_refuses_no_train_with_a_train_design(capsys, tmp_path):
+    rc, _, err = _run(capsys, "report", "--out", tmp_path / "r", "--no-train",
+                      "--train-design", "datasets/wide.toml")
+    assert rc == 2 and "--no-train" in err and "--train-design" in err, err
+    assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("argv, flag", [
+    # the geometric crack (the config's) has no tooth to crack on the square wave
+    (["mesh", "--model", "square", "--crack", "0.3"], "--model"),
+    (["mesh", "--model", "square", "--crack-model", "geometric", "--crack", "0.3"],
+     "--crack-model"),
+    (["simulate", "--mesh-model", "square", "--crack", "0.3", "--duration", "0.05",
+      "--out", "OUT"], "--mesh-model"),
+])
+def test_a_mesh_without_teeth_blames_the_flag_given(capsys, tmp_path, argv, flag):
+    argv = [str(tmp_path / "s.npz") if a == "OUT" else a for a in argv]
+    rc, _, err = _run(capsys, *argv)
+    assert rc == 2 and f"invalid {flag} =" in err and "potential_energy" in err, err
+    assert not (tmp_path / "s.npz").exists()
