@@ -440,7 +440,10 @@ class SolverParams:
 
     def __post_init__(self) -> None:
         validate(self)
-        check_range("gearbox.solver.beta", self.beta, 0.25 * (0.5 + self.gamma) ** 2, 0.5)
+        # the stability bound to 12 digits: float noise (1.1² / 4 = 0.30250000000000005) must
+        # not make the printed bound 0.3025 itself refused
+        check_range("gearbox.solver.beta", self.beta, round(0.25 * (0.5 + self.gamma) ** 2, 12),
+                    0.5)
 
 
 @documented
