@@ -275,7 +275,8 @@ def check_input_file(path: str | os.PathLike[str], *, flag: str,
     if sfx and suffix not in sfx:
         raise ParameterError(flag, str(p), "file suffix must be one of " + ", ".join(sfx))
     if not p.is_file():
-        what = "is a folder" if p.is_dir() else "does not exist"
+        what = ("is a folder" if p.is_dir() else "is not a regular file: a pipe, socket or "
+                "device" if p.exists() else "does not exist")
         raise ParameterError(flag, str(p), f"must be an existing file ({what})")
     if not os.access(p, os.R_OK):
         raise ParameterError(flag, str(p), "must be a readable file (permission denied)")

@@ -212,3 +212,23 @@ def test_a_mesh_without_teeth_blames_the_flag_given(capsys, tmp_path, argv, flag
     rc, _, err = _run(capsys, *argv)
     assert rc == 2 and f"invalid {flag} =" in err and "potential_energy" in err, err
     assert not (tmp_path / "s.npz").exists()
+
+
+def test_a_flag_before_the_command_is_named(capsys):
+    rc, _, err = _run(capsys, "--bogus")
+    assert rc == 2 and "'--bogus'" in err and "before the command" in err, err
+
+
+def test_a_wav_without_a_format_chunk_is_a_damaged_header(capsys, tmp_path):
+    f = tmp_path / "damaged.wav"
+    f.write_bytes(b"RIFF\x24\x00\x00\x00WAVE" + bytes(range(100)))  # no 'fmt ' chunk
+    rc, _, err = _run(capsys, "indicators", f, "--rpm", "500", "--teeth", "66")
+    assert rc == 2 and "damaged header" in err and "UnboundLocalError" not in err, err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no named pipes here")
+def test_a_named_pipe_is_not_called_missing(capsys, tmp_path):
+    f = tmp_path / "pipe.npz"
+    os.mkfifo(f)
+    rc, _, err = _run(capsys, "indicators", f, "--rpm", "500", "--teeth", "66")
+    assert rc == 2 and "not a regular file" in err and "does not exist" not in err, err
