@@ -37,6 +37,35 @@ FLAGS = {"out": "--out", "design": "--design", "scheduler": "--scheduler",
          "workers": "--workers", "format": "--format", "dataset": "DIR", "force": "--force"}
 
 
+INFO_DESCRIPTION = """\
+What a dataset folder holds: its design, how many cases are complete,
+failed or still to run, and its size on disk. Reads the manifest and
+the folder sizes, nothing else.
+
+  gearvib dataset info paper-ds
+  gearvib dataset info paper-ds --json | jq .n_complete
+"""
+
+VERIFY_DESCRIPTION = """\
+Check a dataset is complete and intact: the design file, every manifest row
+and its parameters, the checksum of every case and cache entry, and that the
+stored components add up to the signal. Exit 0 when all holds, 1 naming each
+finding (then 'gearvib dataset generate ... --repair' regenerates them).
+
+  gearvib dataset verify paper-ds
+  gearvib dataset verify paper-ds --json
+"""
+
+EXPORT_DESCRIPTION = """\
+One file per complete case, for MATLAB, a spreadsheet or numpy: time [s],
+fs [Hz], and per channel the signal and each component (m/s^2), with the
+case's parameters and meta. Every case is checked before anything is written.
+
+  gearvib dataset export paper-ds --format mat --out paper-mat
+  gearvib dataset export paper-ds --format csv --out paper-csv
+"""
+
+
 def register(p: argparse.ArgumentParser) -> None:
     sub = p.add_subparsers(dest="action", metavar="<action>")
     sub.required = True
@@ -64,20 +93,28 @@ def register(p: argparse.ArgumentParser) -> None:
     g.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     common.add_json(g)
 
-    i = sub.add_parser("info", help="cases, completion, failures, size of a dataset")
-    i.add_argument("dataset", metavar="DIR")
+    raw = argparse.RawDescriptionHelpFormatter
+    i = sub.add_parser("info", help="cases, completion, failures, size of a dataset",
+                       formatter_class=raw, description=INFO_DESCRIPTION)
+    i.add_argument("dataset", metavar="DIR", help="a dataset folder (gearvib dataset generate)")
     common.add_json(i)
 
     v = sub.add_parser("verify", help="check the dataset is complete and intact: design, "
                                       "manifest rows and parameters, checksums of every case "
-                                      "and cache entry (exit 1 naming each finding)")
-    v.add_argument("dataset", metavar="DIR")
+                                      "and cache entry (exit 1 naming each finding)",
+                       formatter_class=raw, description=VERIFY_DESCRIPTION)
+    v.add_argument("dataset", metavar="DIR", help="a dataset folder (gearvib dataset generate)")
     common.add_json(v)
 
-    e = sub.add_parser("export", help="one .mat / .csv / .npz file per case, with components")
-    e.add_argument("dataset", metavar="DIR")
-    e.add_argument("--format", required=True, choices=("mat", "csv", "npz"))
-    e.add_argument("--out", required=True, metavar="DIR", help="folder for the files")
+    e = sub.add_parser("export", help="one .mat / .csv / .npz file per case, with components",
+                       formatter_class=raw, description=EXPORT_DESCRIPTION)
+    e.add_argument("dataset", metavar="DIR", help="a dataset folder (gearvib dataset generate)")
+    e.add_argument("--format", required=True, choices=("mat", "csv", "npz"),
+                   help="mat: MATLAB variables signal, healthy ... (n_samples x n_channels); "
+                        "csv: one table, '# parameters' and '# meta' comment lines above it; "
+                        "npz: numpy arrays")
+    e.add_argument("--out", required=True, metavar="DIR",
+                   help="folder for the files (created; outside the dataset)")
     common.add_json(e)
 
 

@@ -527,3 +527,51 @@ def test_code_version_is_asked_once_per_process(monkeypatch):
     assert provenance.code_version() == first and provenance.code_version() == first
     assert len(calls) <= 1  # none outside a checkout, one in it
     provenance.code_version.cache_clear()
+
+
+def _leaf_parsers(p):
+    import argparse
+
+    subs = [a for a in p._actions  # noqa: SLF001 - argparse keeps its subparsers there
+            if isinstance(a, argparse._SubParsersAction)]  # noqa: SLF001
+    if not subs:
+        yield p
+    for a in subs:
+        for sp in a.choices.values():
+            yield from _leaf_parsers(sp)
+
+
+def _examples(text: str):
+    """The ``  gearvib ...`` lines of a description, ``\\`` continuations joined, without
+    a trailing ``# comment``, ``| pipe`` or ``> redirection``."""
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("  gearvib "):
+            cmd = lines[i].strip()
+            while cmd.endswith("\\") and i + 1 < len(lines):
+                i += 1
+                cmd = cmd[:-1] + " " + lines[i].strip()
+            yield cmd.split("  #")[0].split(" | ")[0].split(" > ")[0]
+        i += 1
+
+
+def test_every_command_teaches_by_examples_that_parse():
+    """Each command's --help shows how it is typed, and what it shows is accepted as typed
+    (a renamed flag left in an example would fail here)."""
+    import shlex
+
+    from gearvib.cli import build_parser
+
+    leaves = list(_leaf_parsers(build_parser()))
+    assert len(leaves) >= 15
+    for p in leaves:
+        examples = list(_examples(p.description or ""))
+        own = [c for c in examples if (c + " ").startswith(p.prog + " ")]
+        assert own, f"{p.prog} --help shows no example of itself"
+        for cmd in examples:
+            argv = shlex.split(cmd)[1:]
+            try:
+                build_parser().parse_args(argv)
+            except SystemExit as exc:
+                raise AssertionError(f"{p.prog} --help example does not parse: {cmd}") from exc
