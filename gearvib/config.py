@@ -129,7 +129,8 @@ def apply_overrides(default: Any, overrides: Mapping[str, Any], prefix: str = ""
                 raise ParameterError(dotted, value, "must be a table of sub-keys")
             changes[key] = apply_overrides(current, value, prefix=dotted)
         else:
-            changes[key] = _coerce(dotted, value, hints.get(key, type(current)), current)
+            changes[key] = _coerce(dotted, value, hints.get(key, type(current)), current,
+                                   _range_text(fields[key]))
     try:
         return dataclasses.replace(default, **changes)
     except ParameterError as exc:
@@ -140,8 +141,22 @@ def apply_overrides(default: Any, overrides: Mapping[str, Any], prefix: str = ""
         raise ParameterError(prefix or "config", overrides, str(exc)) from None
 
 
-def _coerce(name: str, value: Any, hint: Any, current: Any) -> Any:
-    """Coerce a TOML value to the field's declared type, or raise."""
+def _range_text(field: dataclasses.Field) -> str:
+    """`` in [lo, hi] unit`` of a :func:`gearvib.fields.param` field, or ``""``.
+
+    A wrong type is refused with the range a right value must take, as a
+    value out of range is.
+    """
+    rng = field.metadata.get("range")
+    if rng is None:
+        return ""
+    unit = field.metadata.get("unit") or ""
+    body = rng.text().removeprefix("integer in ")
+    return f" in {body}" + (f" {unit}" if unit and unit != "-" else "")
+
+
+def _coerce(name: str, value: Any, hint: Any, current: Any, within: str = "") -> Any:
+    """Coerce a TOML value to the field's declared type, or raise (``within``: its range)."""
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
     if origin in (typing.Union, types.UnionType):
@@ -152,13 +167,13 @@ def _coerce(name: str, value: Any, hint: Any, current: Any) -> Any:
         origin = typing.get_origin(hint)
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ParameterError(name, value, "must be a finite number")
+            raise ParameterError(name, value, "must be a finite number" + within)
         if not math.isfinite(value):
-            raise ParameterError(name, value, "must be a finite number")
+            raise ParameterError(name, value, "must be a finite number" + within)
         return float(value)
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ParameterError(name, value, "must be an integer")
+            raise ParameterError(name, value, "must be an integer" + within)
         return value
     if hint is bool:
         if not isinstance(value, bool):

@@ -64,3 +64,20 @@ def test_check_range_messages():
         check_range("crack", 1.0, 0.0, 1.0, high_inclusive=False)
     with pytest.raises(ParameterError, match="elements"):
         check_int("elements", 2.5, 1)
+
+
+@pytest.mark.parametrize("section, key, value, valid", [
+    # a wrong type is told the range a right value takes, as an out-of-range one is
+    ("gearbox.solver", "beta", float("nan"), "must be a finite number in [0.25, 0.5]"),
+    ("mill.liner", "n_lifters", 2.5, "must be an integer in [1, 360]"),
+    ("mill.liner", "n_lifters", "a", "must be an integer in [1, 360]"),
+    ("gearbox.solver", "beta", "x", "must be a finite number in [0.25, 0.5]"),
+])
+def test_a_wrong_type_in_a_config_names_the_range(section, key, value, valid):
+    from gearvib.config import section_class
+
+    top, sub = section.split(".")
+    cls = section_class(top)
+    with pytest.raises(ParameterError) as info:
+        apply_overrides(cls(), {sub: {key: value}}, prefix=top)
+    assert info.value.name == f"{section}.{key}" and info.value.valid.startswith(valid), info.value

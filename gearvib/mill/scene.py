@@ -267,7 +267,8 @@ class MillScene:
         validate(self)
         d_max = self.drum.diameter / 4.0
         check_range("ball_diameter", self.operating.ball_diameter, 0.0, d_max,
-                    low_inclusive=False, high_inclusive=False, unit="m (D_b < D/4)")
+                    low_inclusive=False, high_inclusive=False,
+                    unit=f"m (D_b < D/4, drum.diameter D = {self.drum.diameter:g} m)")
         if self.liner.kind == "lifters":
             h = self.liner.lifter_height
             if h >= 0.5 * self.drum.radius:
