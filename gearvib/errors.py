@@ -57,6 +57,8 @@ def format_bound(bound: float) -> str:
     >>> format_bound(0.3), format_bound(1e-4), format_bound(0.0049958333)
     ('0.3', '0.0001', '0.0049958333')
     """
+    if isinstance(bound, int) and not isinstance(bound, bool):
+        return str(bound)  # an integer bound as it is (2**63 - 1 is no float)
     short = f"{bound:g}"
     return short if float(short) == float(bound) else repr(float(bound))
 
@@ -101,7 +103,8 @@ def check_int(name: str, value: Any, low: int | None = None, high: int | None = 
     hi_s = "inf" if high is None else str(high)
     valid = f"must be an integer in {'(' if low is None else '['}{lo_s}, {hi_s}" + (
         ")" if high is None else "]")
-    if isinstance(value, bool) or not _is_number(value) or float(value) != int(float(value)):
+    if (isinstance(value, bool) or not _is_number(value) or not math.isfinite(float(value))
+            or float(value) != int(float(value))):
         raise ParameterError(name, value, valid)
     v = int(float(value))
     if (low is not None and v < low) or (high is not None and v > high):
@@ -123,6 +126,8 @@ def check_workers(value: Any, name: str = "--workers") -> int:
     ...
     gearvib.errors.ParameterError: invalid --workers = 0: must be an integer in [1, 256]
     """
+    if isinstance(value, bool) or not isinstance(value, int):  # 2.0 or "3" is a caller's slip
+        raise ParameterError(name, value, f"must be an integer in [1, {MAX_WORKERS}]")
     return check_int(name, value, 1, MAX_WORKERS)
 
 

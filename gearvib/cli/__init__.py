@@ -106,7 +106,8 @@ def _strict(parser: argparse.ArgumentParser) -> None:
 
 #: what argparse reads as a negative number (a value), not as a flag: any float
 #: spelling, exponent, inf and nan included (argparse's own pattern misses "-1e-6")
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+_NUM = r"(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+NEGATIVE_NUMBER = re.compile(rf"^-{_NUM}(,\s*[-+]?{_NUM})*$|^-(inf|infinity|nan)$",
                              re.IGNORECASE)
 
 

@@ -600,8 +600,11 @@ def _read_wav(path: Path, flag: str, opts: _Options) -> SignalSet:
     except Exception as exc:  # noqa: BLE001 - wavfile raises ValueError/EOFError/...
         # scipy's own words where it has them; its internal slips (a header with no
         # 'fmt ' chunk raises UnboundLocalError) are a damaged header to a user
-        why = (f"{type(exc).__name__}: {str(exc)[:160]}" if isinstance(exc, (ValueError,
-               EOFError, OSError)) else "damaged header: no readable 'fmt ' chunk")
+        if isinstance(exc, ValueError | EOFError | OSError):
+            why = f"{type(exc).__name__}: {str(exc)[:160]}"
+        else:
+            why = "damaged header" + (": no 'fmt ' chunk" if isinstance(exc, UnboundLocalError)
+                                      else "")
         raise file_error(flag, path, f"is not a readable WAV file ({why})", expected) from None
     data = np.asarray(data)
     if data.dtype in WAV_FULL_SCALE:

@@ -232,3 +232,30 @@ def test_a_named_pipe_is_not_called_missing(capsys, tmp_path):
     os.mkfifo(f)
     rc, _, err = _run(capsys, "indicators", f, "--rpm", "500", "--teeth", "66")
     assert rc == 2 and "not a regular file" in err and "does not exist" not in err, err
+
+
+def test_a_list_of_negative_numbers_is_a_value_not_a_flag():
+    from gearvib.cli import NEGATIVE_NUMBER
+    for text in ("-10,-20", "-10, -5", "-1e-6", "-.5", "-inf", "-10,0,10"):
+        assert NEGATIVE_NUMBER.match(text), text
+    for text in ("--ratios", "-x", "-10,a", "-"):
+        assert not NEGATIVE_NUMBER.match(text), text
+
+
+def test_methods_reads_ratios_that_start_negative(capsys, tmp_path):
+    # parsed as the value of --ratios (argparse used to read -10,-20 as a flag): the
+    # refusal is then the missing dataset, not "expected one argument"
+    rc, _, err = _run(capsys, "methods", tmp_path / "none", "--ratios", "-10,-20")
+    assert rc == 2 and "expected one argument" not in err, err
+
+
+@pytest.mark.parametrize("value", [float("inf"), float("nan"), 2.0, "3", True])
+def test_a_worker_count_is_an_integer_or_refused(value):
+    from gearvib.errors import ParameterError, check_workers
+    with pytest.raises(ParameterError, match=r"--workers.*\[1, 256\]"):
+        check_workers(value)
+
+
+def test_an_integer_bound_reads_back_exactly():
+    from gearvib.errors import format_bound
+    assert int(format_bound(2**63 - 1)) == 2**63 - 1
