@@ -169,10 +169,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.formatwarning = _one_line_warning
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
-    first = next((a for a in argv if a not in ("-h", "--help", "--version")), None)
-    if first is not None and first.startswith("-") and first == argv[0]:
+    if argv and argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version"):
         # a flag before any command: argparse would only say a command is required
-        parser.error(f"unrecognized argument {first!r} before the command: flags follow "
+        parser.error(f"unrecognized argument {argv[0]!r} before the command: flags follow "
                      "it (gearvib COMMAND --help lists them)")
     args = parser.parse_args(argv)
     from gearvib.io import code_version

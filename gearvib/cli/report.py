@@ -59,15 +59,16 @@ def run(args: argparse.Namespace) -> int:
     from gearvib.io import check_output_path
     from gearvib.report import ReportSettings, format_tables, run_report
 
-    # a folder (or none yet) where files can be created, checked before any work
-    out = check_output_path(args.out, flag="--out", directory=True,
-                            inputs=[("--design", args.design),
-                                    ("--train-design", args.train_design)])
-    check_workers(args.workers)
     if args.no_train and args.train_design is not None:
         raise ParameterError("--no-train", True, "contradicts --train-design "
                              f"{args.train_design}: give one of them")
-    train = None if args.no_train else (args.train_design or "datasets/wide.toml")
+    # no --train-design: ReportSettings' own default (datasets/wide.toml)
+    train = (None if args.no_train else
+             ReportSettings.train_design if args.train_design is None else args.train_design)
+    # a folder (or none yet) where files can be created, checked before any work
+    out = check_output_path(args.out, flag="--out", directory=True,
+                            inputs=[("--design", args.design), ("--train-design", train)])
+    check_workers(args.workers)
     settings = ReportSettings(design=args.design, train_design=train,
                               quick=not args.full, engine=args.engine, workers=args.workers,
                               channel=args.channel,
